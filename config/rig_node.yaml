@@ -1,0 +1,26 @@
+# Parameters of rig_node (nposts_sim/nodes/rig_node.py, PARAMETERS: the one place they are
+# declared, all read-only). Use: rig_node --ros-args --params-file config/rig_node.yaml
+# Topic names are relative (namespaces work), except the ROS-wide /clock and /diagnostics.
+rig_node:
+  ros__parameters:
+    scene: ""                 # rig scene: name, path, or "" for the default rig scene
+    mode: realtime            # realtime (paced to the wall clock) | fast (as fast as the solver, time on /clock)
+                              # | lockstep (one sample per accepted command message)
+    publish_rate_hz: 205.0    # samples per simulated second; one state message + one /clock per sample
+                              # (205 = the lab's sampling rate, data sheet)
+    command_timeout_s: 0.5    # wall clock: watchdog (realtime) and control-authority timeout
+    envelope_policy: clamp    # commands beyond the post stroke (+-0.15 m): clamp | reject (counted either way);
+                              # speed 1.0 m/s and accel 30 m/s^2 are enforced by the command shaper
+    watchdog_action: hold     # realtime, no command for command_timeout_s: hold | neutral (ramp to mid-stroke)
+    max_command_age_s: 0.5    # stamped commands older than this (simulation time) are rejected
+    marker_rate_hz: 20.0      # vehicle/markers, wall clock
+    diagnostics_rate_hz: 1.0  # /diagnostics, wall clock
+    frame_id: world           # fixed frame of the markers (REP-103: x forward, y left, z up)
+    post_commands_topic: rig/post_commands        # std_msgs/Float64MultiArray in
+    post_trajectory_topic: rig/post_trajectory    # trajectory_msgs/JointTrajectory in
+    post_setpoints_topic: rig/post_setpoints      # sensor_msgs/JointState in
+    post_states_topic: rig/post_states            # sensor_msgs/JointState out
+    road_arm_states_topic: vehicle/road_arm_states  # sensor_msgs/JointState out
+    markers_topic: vehicle/markers                # visualization_msgs/MarkerArray out
+    clock_topic: /clock                           # rosgraph_msgs/Clock out
+    diagnostics_topic: /diagnostics               # diagnostic_msgs/DiagnosticArray out

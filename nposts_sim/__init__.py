@@ -1,0 +1,1 @@
+"""Virtual N-post shaker rig for a tracked vehicle."""

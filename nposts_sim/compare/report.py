@@ -1,0 +1,222 @@
+"""Comparison report: report.json, report.md, PNG plots and an overlay bag.
+
+``write_report(out_dir, report, t, measured, simulated, meta)`` where ``report`` is the dict
+of :func:`nposts_sim.compare.metrics.compute_report` / ``compare_arms`` and ``t`` (n,),
+``measured``/``simulated`` (n, 12) rad are the aligned signals it was computed from.
+
+Files written in ``out_dir``:
+
+* ``report.json``  the report dict plus ``meta`` (NaN written as null)
+* ``report.md``    tables per arm and overall (units in the headers), definitions, notes
+* ``arms.png``     measured vs simulated angle per arm, 2 x 6 grid (rows left / right side,
+                   columns stations 1..6), in the manner of the paper's Figures 14/16/18/20
+* ``arms_error.png`` simulated - measured per arm, same grid
+* ``comparison_bag/`` rosbag2 (mcap) with /lab/road_arm_states (measured) and
+                   /vehicle/road_arm_states (simulated) for Foxglove / PlotJuggler overlays
+
+Plots use matplotlib's Agg canvas directly (no pyplot, no global backend change).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from nposts_sim.compare.metrics import ARM_LABELS, METRIC_KEYS
+from nposts_sim.errors import InputError
+from nposts_sim.io.bags import ARM_NAMES, TOPICS, RigBagWriter
+
+__all__ = ['write_report', 'METRIC_HEADERS']
+
+METRIC_HEADERS = {
+    'rms_error_deg': 'RMS error (deg)',
+    'peak_error_deg': 'Peak error (deg)',
+    'magnitude_difference_pct': 'Magnitude difference (%)',
+    'phase_lag_deg': 'Phase lag, sim behind meas (deg)',
+    'correlation': 'Correlation r (-)',
+}
+
+DEFINITIONS = """\
+- RMS error, peak error, correlation: over every valid (non-NaN) sample of the aligned record.
+- Steady-state window: harmonic runs from the end of the 3 s ramp-up to the start of the 3 s
+  ramp-down; ramps: the whole record. Harmonic cycles are whole excitation periods from the
+  window start; a cycle's amplitude is half its peak-to-peak value.
+- Magnitude difference (the paper's "average difference in magnitude"): mean over the cycles
+  of |A_sim - A_meas| / A_meas x 100; overall: mean over arms.
+- Phase lag: arg(C_meas) - arg(C_sim) of the single-frequency Fourier coefficients at the
+  excitation frequency over the whole cycles, wrapped to (-180, 180]; positive = simulation
+  lags; overall: circular mean over arms; not defined for ramps.
+- Left/right asymmetry: mean over stations of |A_L - A_R| / mean(A_L, A_R) x 100 from each
+  arm's mean cycle amplitude.
+"""
+
+
+def _clean(x: Any) -> Any:
+    """JSON-safe copy: NaN/inf -> None, numpy scalars/arrays -> Python."""
+    if isinstance(x, dict):
+        return {str(k): _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _clean(x.tolist())
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(float(x)) else None
+    if isinstance(x, (str, int, bool)) or x is None:
+        return x
+    if isinstance(x, Path):
+        return str(x)
+    return str(x)
+
+
+def _fmt(v: Any, digits: int = 3) -> str:
+    if v is None:
+        return 'n/a'
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return str(v)
+    if not math.isfinite(f):
+        return 'n/a'
+    return f'{f:.{digits}f}'
+
+
+def _check(report: dict) -> None:
+    for key in ('overall', 'arms', 'left_right_asymmetry_pct'):
+        if key not in report:
+            raise InputError(f'report dict lacks the key {key!r}')
+    missing = [k for k in METRIC_KEYS if k not in report['overall']]
+    if missing:
+        raise InputError(f'report["overall"] lacks {missing}')
+
+
+def _markdown(report: dict, meta: dict, files: dict) -> str:
+    lines = ['# Road-arm comparison: measured vs simulated', '']
+    if meta:
+        lines += ['| item | value |', '|---|---|']
+        lines += [f'| {k} | {v} |' for k, v in meta.items()]
+        lines.append('')
+    ana = report.get('analysis', {})
+    if ana:
+        win = ana.get('window_s')
+        lines += ['| analysis | value |', '|---|---|',
+                  f"| excitation | {ana.get('kind')} |",
+                  f"| frequency (Hz) | {_fmt(ana.get('frequency_hz'))} |",
+                  f"| steady window (s) | {_fmt(win[0]) + ' .. ' + _fmt(win[1]) if win else 'n/a'} |",
+                  f"| cycles | {ana.get('n_cycles')} |",
+                  f"| samples | {ana.get('n_samples')} |", '']
+    head = '| | ' + ' | '.join(METRIC_HEADERS[k] for k in METRIC_KEYS) + ' |'
+    sep = '|---|' + '---:|' * len(METRIC_KEYS)
+    lines += ['## Overall', '', head, sep,
+              '| all arms | ' + ' | '.join(_fmt(report['overall'][k]) for k in METRIC_KEYS)
+              + ' |', '']
+    amp = ana.get('mean_amplitude_deg', {})
+    lines += ['## Per arm', '',
+              head[:-1] + '| Amplitude meas (deg) | Amplitude sim (deg) |',
+              sep + '---:|---:|']
+    for lab, m in report['arms'].items():
+        lines.append(f'| {lab} | ' + ' | '.join(_fmt(m.get(k)) for k in METRIC_KEYS) + ' | '
+                     + _fmt(amp.get('measured', {}).get(lab)) + ' | '
+                     + _fmt(amp.get('model', {}).get(lab)) + ' |')
+    lr = report['left_right_asymmetry_pct']
+    lines += ['', '## Left/right asymmetry', '', '| | asymmetry (%) |', '|---|---:|',
+              f"| measured | {_fmt(lr.get('measured'))} |",
+              f"| model | {_fmt(lr.get('model'))} |", '',
+              '## Definitions', '', DEFINITIONS]
+    notes = report.get('notes') or []
+    if notes:
+        lines += ['## Notes', ''] + [f'- {n}' for n in notes] + ['']
+    lines += ['## Files', '']
+    lines += [f'- `{Path(p).name}`: {what}' for what, p in files.items()]
+    lines += ['', '![measured vs simulated](arms.png)', '']
+    return '\n'.join(lines)
+
+
+def _plot(path: Path, t, measured, simulated, report: dict, error: bool) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(18, 6.5), layout='constrained')
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2, 6, sharex=True, sharey=True)
+    win = report.get('analysis', {}).get('window_s')
+    for j, lab in enumerate(ARM_LABELS):
+        ax = axes[j // 6, j % 6]
+        if error:
+            ax.plot(t, np.degrees(simulated[:, j] - measured[:, j]), color='tab:purple', lw=0.8)
+            ax.axhline(0.0, color='0.5', lw=0.5)
+        else:
+            ax.plot(t, np.degrees(measured[:, j]), color='k', lw=0.9, label='measured')
+            ax.plot(t, np.degrees(simulated[:, j]), color='tab:red', lw=0.9, ls='--',
+                    label='simulated')
+        if win:
+            ax.axvspan(win[0], win[1], color='tab:blue', alpha=0.06, lw=0)
+        m = report['arms'].get(lab, {})
+        ax.set_title(f"{lab}  rms {_fmt(m.get('rms_error_deg'), 2)} deg, "
+                     f"mag {_fmt(m.get('magnitude_difference_pct'), 1)} %", fontsize=8)
+        ax.grid(True, lw=0.3)
+        if j % 6 == 0:
+            ax.set_ylabel(('sim - meas' if error else 'arm angle') + ' (deg)')
+        if j // 6 == 1:
+            ax.set_xlabel('time (s)')
+    if not error:
+        axes[0, 0].legend(fontsize=7, loc='best')
+    fig.suptitle('Road-arm angle ' + ('error, simulated - measured' if error
+                                      else 'measured vs simulated')
+                 + ' (top: left L1..L6, bottom: right R1..R6)')
+    fig.savefig(path, dpi=110)
+
+
+def _is_our_bag(p: Path) -> bool:
+    return p.is_dir() and (p / 'metadata.yaml').exists() and all(
+        x.suffix in ('.mcap', '.db3', '.yaml') for x in p.iterdir())
+
+
+def write_report(out_dir, report_dict: dict, t, measured, simulated,
+                 meta: dict | None = None, *, bag: bool = True) -> dict[str, Path]:
+    """Write the report files (see the module docstring); returns name -> path."""
+    _check(report_dict)
+    out = Path(out_dir)
+    t = np.asarray(t, dtype=np.float64).ravel()
+    M = np.asarray(measured, dtype=np.float64)
+    S = np.asarray(simulated, dtype=np.float64)
+    if M.shape != (t.size, 12) or S.shape != (t.size, 12):
+        raise InputError(f'measured {M.shape} and simulated {S.shape} must be ({t.size}, 12)')
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InputError(f'cannot create report directory {out}: {err}') from err
+    meta = dict(meta or {})
+    files = {'report (JSON)': out / 'report.json', 'report (Markdown)': out / 'report.md',
+             'measured vs simulated plot': out / 'arms.png',
+             'error plot': out / 'arms_error.png'}
+    if bag:
+        files['overlay bag (/lab/road_arm_states, /vehicle/road_arm_states)'] = \
+            out / 'comparison_bag'
+    doc = dict(report_dict)
+    doc['meta'] = meta
+    files['report (JSON)'].write_text(json.dumps(_clean(doc), indent=2, allow_nan=False) + '\n',
+                                      encoding='utf-8')
+    _plot(files['measured vs simulated plot'], t, M, S, report_dict, error=False)
+    _plot(files['error plot'], t, M, S, report_dict, error=True)
+    if bag:
+        bp = out / 'comparison_bag'
+        if bp.exists():
+            if not _is_our_bag(bp):
+                raise InputError(f'{bp} exists and is not a bag written by a previous report; '
+                                 'not overwriting')
+            shutil.rmtree(bp)
+        with RigBagWriter(bp, 'mcap') as w:
+            for i in range(t.size):
+                w.write_joint_state(TOPICS['lab_arms'], t[i], ARM_NAMES, M[i])
+                w.write_joint_state(TOPICS['arms'], t[i], ARM_NAMES, S[i])
+    files['report (Markdown)'].write_text(_markdown(report_dict, meta, files), encoding='utf-8')
+    return {'json': files['report (JSON)'], 'markdown': files['report (Markdown)'],
+            'plot': files['measured vs simulated plot'], 'error_plot': files['error plot'],
+            **({'bag': out / 'comparison_bag'} if bag else {})}

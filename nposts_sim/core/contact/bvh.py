@@ -1,0 +1,157 @@
+"""Binary bounding-volume trees (paper section 4.3) and the point-polygon test.
+
+Build (numpy): an AABB tree over each slave surface's polygons and a bounding-sphere tree over
+each master surface's points, split in 2 recursively (median along the widest axis) down to one
+polygon / one point per leaf. Node arrays are flat and global over all surfaces; child = -1 at
+leaves. Search (Numba): simultaneous descent; a (sphere, box) pair survives if the sphere centre
+lies in the box grown by (sphere radius + d_max + EPS); leaf-leaf pairs run the exact test.
+Master points are mapped into the slave frame with xf = (Rrel (9, row-major), trel (3)):
+p_s = Rrel p + trel, Rrel = R_s^T R_m, trel = R_s^T (x_m - x_s).
+"""
+import numpy as np
+from numba import njit
+
+EPS = 1e-9  # m, margin absorbing rounding of the frame transform in the pruning test
+
+
+# ---------------------------------------------------------------- build (numpy)
+def build_box_tree(verts, polys, node0, poly0):
+    """AABB tree over polys (local indices). Returns bmin (nn,3), bmax (nn,3), child (nn,2),
+    leaf_poly (nn,) (global = poly0 + local, -1 inner), depth. Child indices are global (node0+)."""
+    lo = np.array([verts[q[q >= 0]].min(0) for q in polys])
+    hi = np.array([verts[q[q >= 0]].max(0) for q in polys])
+    cen = 0.5 * (lo + hi)
+    bmin, bmax, child, leaf = [], [], [], []
+
+    def rec(idx, level):
+        k = len(bmin)
+        bmin.append(lo[idx].min(0)); bmax.append(hi[idx].max(0)); child.append([-1, -1]); leaf.append(-1)
+        if len(idx) == 1:
+            leaf[k] = poly0 + idx[0]
+            return level
+        ax = np.argmax(cen[idx].max(0) - cen[idx].min(0))
+        order = idx[np.argsort(cen[idx, ax], kind="stable")]
+        h = len(order) // 2
+        d0 = rec(order[:h], level + 1); c0 = node0 + k + 1
+        c1 = node0 + len(bmin)
+        d1 = rec(order[h:], level + 1)
+        child[k] = [c0, c1]
+        return max(d0, d1)
+
+    depth = rec(np.arange(len(polys)), 1)
+    return (np.array(bmin), np.array(bmax), np.array(child, np.int64), np.array(leaf, np.int64), depth)
+
+
+def build_sphere_tree(pts, node0, pt0):
+    """Bounding-sphere tree over points. Returns centre (nn,3), radius (nn,) (0 at leaves),
+    child (nn,2) (global), leaf_pt (nn,) (global = pt0 + local, -1 inner), depth."""
+    cen, rad, child, leaf = [], [], [], []
+
+    def rec(idx, level):
+        k = len(cen)
+        if len(idx) == 1:
+            cen.append(pts[idx[0]].copy()); rad.append(0.0); child.append([-1, -1]); leaf.append(pt0 + idx[0])
+            return level
+        q = pts[idx]
+        c = 0.5 * (q.min(0) + q.max(0))
+        cen.append(c); rad.append(np.sqrt(((q - c) ** 2).sum(1)).max() * (1.0 + 1e-12))
+        child.append([-1, -1]); leaf.append(-1)
+        ax = np.argmax(q.max(0) - q.min(0))
+        order = idx[np.argsort(pts[idx, ax], kind="stable")]
+        h = len(order) // 2
+        d0 = rec(order[:h], level + 1); c0 = node0 + k + 1
+        c1 = node0 + len(cen)
+        d1 = rec(order[h:], level + 1)
+        child[k] = [c0, c1]
+        return max(d0, d1)
+
+    depth = rec(np.arange(len(pts)), 1)
+    return (np.array(cen), np.array(rad), np.array(child, np.int64), np.array(leaf, np.int64), depth)
+
+
+# ---------------------------------------------------------------- search (numba)
+@njit(cache=True, inline="always")
+def xf_point(xf, px, py, pz):
+    """p_s = Rrel p + trel (xf: 9 row-major + 3)."""
+    return (xf[0] * px + xf[1] * py + xf[2] * pz + xf[9],
+            xf[3] * px + xf[4] * py + xf[5] * pz + xf[10],
+            xf[6] * px + xf[7] * py + xf[8] * pz + xf[11])
+
+
+@njit(cache=True)
+def point_poly(px, py, pz, j, verts, polys, normals, d_max):
+    """Depth d = -(p - v0).n of point p below polygon j's plane if 0 < d <= d_max and the
+    projection lies inside the convex polygon (edge tests cross(b-a, p-a).n >= 0); else -1."""
+    nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
+    i0 = polys[j, 0]
+    d = -((px - verts[i0, 0]) * nx + (py - verts[i0, 1]) * ny + (pz - verts[i0, 2]) * nz)
+    if not (d > 0.0 and d <= d_max):
+        return -1.0
+    nv = 4 if polys[j, 3] >= 0 else 3
+    for e in range(nv):
+        a = polys[j, e]; b = polys[j, (e + 1) % nv]
+        ex = verts[b, 0] - verts[a, 0]; ey = verts[b, 1] - verts[a, 1]; ez = verts[b, 2] - verts[a, 2]
+        qx = px - verts[a, 0]; qy = py - verts[a, 1]; qz = pz - verts[a, 2]
+        c = (ey * qz - ez * qy) * nx + (ez * qx - ex * qz) * ny + (ex * qy - ey * qx) * nz
+        if c < 0.0:
+            return -1.0
+    return d
+
+
+@njit(cache=True, inline="always")
+def _claim(k, j, d, best_d, best_poly):
+    """Keep the smallest depth per point; ties -> lowest polygon index (deterministic)."""
+    if d < best_d[k] or (d == best_d[k] and j < best_poly[k]):
+        best_d[k] = d
+        best_poly[k] = j
+
+
+@njit(cache=True)
+def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, d_max, best_d, best_poly, counters):
+    """All pairs: master points p0..p1-1 x slave polygons q0..q1-1. best_* indexed by point - p0."""
+    for i in range(p0, p1):
+        px, py, pz = xf_point(xf, pts[i, 0], pts[i, 1], pts[i, 2])
+        for j in range(q0, q1):
+            counters[0] += 1
+            d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
+            if d > 0.0:
+                _claim(i - p0, j, d, best_d, best_poly)
+
+
+@njit(cache=True)
+def search_tree(pts, p0, sph_c, sph_r, sph_child, sph_pt, s_root,
+                box_min, box_max, box_child, box_poly, b_root,
+                xf, verts, polys, normals, d_max, best_d, best_poly, stack, counters):
+    """Simultaneous sphere-tree / box-tree descent; same result as search_brute."""
+    stack[0, 0] = s_root; stack[0, 1] = b_root
+    top = 1
+    while top > 0:
+        top -= 1
+        s = stack[top, 0]; b = stack[top, 1]
+        counters[1] += 1
+        cx, cy, cz = xf_point(xf, sph_c[s, 0], sph_c[s, 1], sph_c[s, 2])
+        g = sph_r[s] + d_max + EPS
+        if (cx < box_min[b, 0] - g or cx > box_max[b, 0] + g or cy < box_min[b, 1] - g
+                or cy > box_max[b, 1] + g or cz < box_min[b, 2] - g or cz > box_max[b, 2] + g):
+            continue
+        s_leaf = sph_child[s, 0] < 0
+        b_leaf = box_child[b, 0] < 0
+        if s_leaf and b_leaf:
+            i = sph_pt[s]; j = box_poly[b]
+            px, py, pz = xf_point(xf, pts[i, 0], pts[i, 1], pts[i, 2])
+            counters[0] += 1
+            d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
+            if d > 0.0:
+                _claim(i - p0, j, d, best_d, best_poly)
+            continue
+        if top + 2 > stack.shape[0]:
+            raise RuntimeError("contact search stack overflow")
+        half = 0.5 * max(box_max[b, 0] - box_min[b, 0], box_max[b, 1] - box_min[b, 1],
+                         box_max[b, 2] - box_min[b, 2])
+        if b_leaf or (not s_leaf and sph_r[s] >= half):
+            stack[top, 0] = sph_child[s, 0]; stack[top, 1] = b
+            stack[top + 1, 0] = sph_child[s, 1]; stack[top + 1, 1] = b
+        else:
+            stack[top, 0] = s; stack[top, 1] = box_child[b, 0]
+            stack[top + 1, 0] = s; stack[top + 1, 1] = box_child[b, 1]
+        top += 2

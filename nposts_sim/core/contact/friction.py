@@ -1,0 +1,98 @@
+"""Asperity friction (paper section 4.2): approximate-Coulomb element in parallel with a
+variable-anchor spring.
+
+Coulomb element: f_c = -f_max sat(v / v_s) (slope f_max / v_s up to v_s, then flat).
+Spring: f_s = -k_a (u - anchor). Total f = f_s + f_c, capped at |f| <= f_max by moving the
+anchor (slip): f' = f f_max / |f|, f_s' = f' - f_c, anchor' = u + f_s' / k_a.
+Below the cap the anchor never moves (stick, no drift). Dissipated power
+P = -f_c . v (>= 0) + slip power -f_s' . d(anchor)/dt, with d(anchor)/dt = (anchor' - anchor)/dt
+(>= 0 by construction); if dt <= 0 the slip power is estimated as |f_s'| |v| while capped
+(steady sliding). Spring energy 0.5 |f_s'|^2 / k_a.
+"""
+import math
+
+from numba import njit
+
+
+@njit(cache=True)
+def asperity_1d(u, u_dot, anchor, k_a, f_max, v_s, dt=0.0):
+    """1-D asperity friction (also used for joint friction).
+
+    u (m or rad) relative coordinate, u_dot its rate, anchor its spring anchor, k_a (N/m or
+    N m/rad), f_max >= 0 breakaway force/moment, v_s > 0 saturation rate, dt step (s, optional).
+    Returns (force on the u side, new_anchor, spring_energy, dissipated_power).
+    """
+    if v_s > 0.0 and abs(u_dot) < v_s:
+        fc = -f_max * u_dot / v_s
+    else:
+        fc = -f_max if u_dot > 0.0 else (f_max if u_dot < 0.0 else 0.0)
+    fs = -k_a * (u - anchor) if k_a > 0.0 else 0.0
+    f = fs + fc
+    p = -fc * u_dot
+    if abs(f) > f_max:
+        f = f_max if f > 0.0 else -f_max
+        fs2 = f - fc
+        if fs2 * f < 0.0:  # rounding only (theory: sign(fs2) = sign(f)); keep the spring slack
+            fs2 = 0.0
+            f = fc
+        if dt > 0.0 and k_a > 0.0:
+            p += max(0.0, fs2 * (fs - fs2) / (k_a * dt))
+        else:
+            p += abs(fs2) * abs(u_dot)
+        fs = fs2
+        new_anchor = u + fs / k_a if k_a > 0.0 else u
+    else:
+        new_anchor = anchor if k_a > 0.0 else u  # stick: the anchor stays put exactly
+    e = 0.5 * fs * fs / k_a if k_a > 0.0 else 0.0
+    return f, new_anchor, e, p
+
+
+@njit(cache=True)
+def asperity_vec(pc, vt, anchor, n, k_a, f_max, v_s, dt, f_out, a_out):
+    """Vector asperity friction in a tangent plane with unit normal n (all (3,) arrays, one frame).
+
+    pc contact position (m), vt tangential relative velocity (m/s), anchor (m), k_a spring (N/m,
+    already times area), f_max = mu N (N). Writes the tangential force on the moving side to f_out
+    and the new anchor to a_out (may alias anchor). Returns (spring_energy J, dissipated_power W).
+    """
+    ux = pc[0] - anchor[0]; uy = pc[1] - anchor[1]; uz = pc[2] - anchor[2]
+    un = ux * n[0] + uy * n[1] + uz * n[2]
+    ux -= un * n[0]; uy -= un * n[1]; uz -= un * n[2]
+    if k_a > 0.0:
+        sx = -k_a * ux; sy = -k_a * uy; sz = -k_a * uz
+    else:
+        sx = 0.0; sy = 0.0; sz = 0.0
+    sp = math.sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2])
+    den = sp if sp > v_s else v_s
+    if den > 0.0:
+        g = f_max / den
+    else:
+        g = 0.0
+    cx = -g * vt[0]; cy = -g * vt[1]; cz = -g * vt[2]
+    p = g * sp * sp
+    fx = sx + cx; fy = sy + cy; fz = sz + cz
+    fm = math.sqrt(fx * fx + fy * fy + fz * fz)
+    if fm > f_max:
+        s = f_max / fm
+        fx *= s; fy *= s; fz *= s
+        tx = fx - cx; ty = fy - cy; tz = fz - cz
+        if tx * fx + ty * fy + tz * fz <= 0.0:  # rounding only (theory: f_s'.f >= 0)
+            tx = 0.0; ty = 0.0; tz = 0.0
+            fx = cx; fy = cy; fz = cz
+        if dt > 0.0 and k_a > 0.0:
+            p += max(0.0, (tx * (sx - tx) + ty * (sy - ty) + tz * (sz - tz)) / (k_a * dt))
+        else:
+            p += math.sqrt(tx * tx + ty * ty + tz * tz) * sp
+        sx = tx; sy = ty; sz = tz
+        slip = True
+    else:
+        slip = False
+    f_out[0] = fx; f_out[1] = fy; f_out[2] = fz
+    if k_a <= 0.0:
+        a_out[0] = pc[0]; a_out[1] = pc[1]; a_out[2] = pc[2]
+        return 0.0, p
+    if slip:
+        a_out[0] = pc[0] + sx / k_a; a_out[1] = pc[1] + sy / k_a; a_out[2] = pc[2] + sz / k_a
+    else:  # stick: only the normal offset of the anchor is dropped (no tangential drift)
+        a_out[0] = anchor[0] + un * n[0]; a_out[1] = anchor[1] + un * n[1]; a_out[2] = anchor[2] + un * n[2]
+    return 0.5 * (sx * sx + sy * sy + sz * sz) / k_a, p

@@ -1,0 +1,124 @@
+"""Contact geometry builders (plain numpy, build time only).
+
+Master surfaces are point sets with a tributary area per point (the A of eq 21).
+Slave surfaces are convex planar polygons (`PolySurface`), all in the owning body's frame (m).
+"""
+from typing import NamedTuple
+
+import numpy as np
+
+TAG_PLATE, TAG_STOP, TAG_RAIL = 0, 1, 2
+N_TAGS = 3
+
+
+class PolySurface(NamedTuple):
+    verts: np.ndarray    # (nv,3) float, body frame (m)
+    polys: np.ndarray    # (np,4) int vertex indices, counter-clockwise about the normal; col 3 = -1 -> triangle
+    normals: np.ndarray  # (np,3) float, outward unit normals
+    tags: np.ndarray     # (np,) int, TAG_PLATE / TAG_STOP / TAG_RAIL
+
+
+def wheel_points(radius, width, n_circ, n_width):
+    """Points on a cylinder tread (spin axis = body y) and their tributary areas.
+
+    Point (i, j): phi_i = 2 pi i / n_circ, y_j = -width/2 + (j + 1/2) width / n_width,
+    p = (radius cos phi_i, y_j, radius sin phi_i). A = (2 pi radius / n_circ) (width / n_width) (m^2).
+    Returns pts (n_circ*n_width, 3), area (n_circ*n_width,).
+    """
+    phi = 2.0 * np.pi * np.arange(n_circ) / n_circ
+    y = -0.5 * width + (np.arange(n_width) + 0.5) * width / n_width
+    P, Y = np.meshgrid(phi, y, indexing="ij")
+    pts = np.stack([radius * np.cos(P), Y, radius * np.sin(P)], axis=-1).reshape(-1, 3)
+    area = np.full(len(pts), 2.0 * np.pi * radius / n_circ * width / n_width)
+    return pts, area
+
+
+def _newell(v):
+    """Polygon normal (unnormalised) by Newell's method; v (k,3)."""
+    n = np.zeros(3)
+    for a, b in zip(v, np.roll(v, -1, axis=0)):
+        n += np.cross(a, b)
+    return n
+
+
+def make_surface(verts, polys, normals, tags):
+    """Validate and orient polygons counter-clockwise about their given outward normal."""
+    verts = np.asarray(verts, float).reshape(-1, 3)
+    polys = np.asarray(polys, np.int64).reshape(-1, 4).copy()
+    normals = np.asarray(normals, float).reshape(-1, 3)
+    normals = normals / np.linalg.norm(normals, axis=1)[:, None]
+    tags = np.broadcast_to(np.asarray(tags, np.int64), (len(polys),)).copy()
+    for k, q in enumerate(polys):
+        idx = q[q >= 0]
+        if len(idx) < 3 or idx.max() >= len(verts):
+            raise ValueError(f"polygon {k}: bad vertex indices {q}")
+        if np.dot(_newell(verts[idx]), normals[k]) < 0.0:
+            idx = idx[::-1]
+            polys[k, :len(idx)] = idx
+    return PolySurface(verts, polys, normals, tags)
+
+
+def merge(*surfs):
+    """Concatenate PolySurfaces (vertex indices re-offset)."""
+    vs, ps, ns, ts, off = [], [], [], [], 0
+    for s in surfs:
+        p = s.polys.copy()
+        p[p >= 0] += off
+        vs.append(s.verts); ps.append(p); ns.append(s.normals); ts.append(s.tags)
+        off += len(s.verts)
+    return PolySurface(np.concatenate(vs), np.concatenate(ps), np.concatenate(ns), np.concatenate(ts))
+
+
+def plate(cx, cy, z, lx, ly, nx=1, ny=1, tag=TAG_PLATE):
+    """Horizontal plate centred (cx, cy) at height z, lx by ly (m), split nx by ny quads, normal +z."""
+    xs = cx + np.linspace(-0.5 * lx, 0.5 * lx, nx + 1)
+    ys = cy + np.linspace(-0.5 * ly, 0.5 * ly, ny + 1)
+    verts = np.array([[x, y, z] for x in xs for y in ys])
+    vid = lambda i, j: i * (ny + 1) + j  # noqa: E731
+    polys = [[vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)] for i in range(nx) for j in range(ny)]
+    return make_surface(verts, polys, np.tile([0.0, 0.0, 1.0], (len(polys), 1)), tag)
+
+
+def cylinder_stop(x_c, z_c, radius, length_y, n_facets, tag=TAG_STOP):
+    """Upper half of a horizontal cylinder (axis along y through (x_c, z_c), y in +-length_y/2).
+
+    n_facets flat quads between theta_k = pi k / n_facets (theta from +x towards +z), vertices on
+    the cylinder, facet normal (cos theta_mid, 0, sin theta_mid). A stop lying on a plate at z=0
+    has z_c = radius.
+    """
+    th = np.pi * np.arange(n_facets + 1) / n_facets
+    verts = []
+    for t in th:
+        for y in (-0.5 * length_y, 0.5 * length_y):
+            verts.append([x_c + radius * np.cos(t), y, z_c + radius * np.sin(t)])
+    polys = [[2 * k, 2 * k + 2, 2 * k + 3, 2 * k + 1] for k in range(n_facets)]
+    tm = 0.5 * (th[:-1] + th[1:])
+    normals = np.stack([np.cos(tm), np.zeros_like(tm), np.sin(tm)], axis=1)
+    return make_surface(verts, polys, normals, tag)
+
+
+def side_rail(y, x_len, height, facing, cx=0.0, tag=TAG_RAIL):
+    """Vertical plate in the plane y, x in cx +- x_len/2, z in [0, height]; normal (0, sign(facing), 0).
+
+    Use facing = -sign(y) so the normal points at the pan centre line.
+    """
+    hx = 0.5 * x_len
+    verts = [[cx - hx, y, 0.0], [cx + hx, y, 0.0], [cx + hx, y, height], [cx - hx, y, height]]
+    return make_surface(verts, [[0, 1, 2, 3]], [[0.0, float(np.sign(facing)), 0.0]], tag)
+
+
+def dishpan(kind, plate_nx=4, plate_ny=2, stop_facets=8):
+    """Dishpan of the reference rig in the pan frame (plate top at z=0, centre at the origin).
+
+    'flat': plate 0.90 x 0.40 m. 'stops': plus two cylinder stops r=0.04 m lying on the plate at
+    x=+-0.26 m (spanning between the rails, y in +-0.17 m) and rails 0.12 m tall at y=+-0.17 m.
+    """
+    p = plate(0.0, 0.0, 0.0, 0.90, 0.40, plate_nx, plate_ny)
+    if kind == "flat":
+        return p
+    if kind != "stops":
+        raise ValueError(f"dishpan kind {kind!r}: expected 'stops' or 'flat'")
+    r = 0.04
+    return merge(p,
+                 cylinder_stop(0.26, r, r, 0.34, stop_facets), cylinder_stop(-0.26, r, r, 0.34, stop_facets),
+                 side_rail(0.17, 0.90, 0.12, -1.0), side_rail(-0.17, 0.90, 0.12, +1.0))

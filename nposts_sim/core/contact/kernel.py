@@ -1,0 +1,317 @@
+"""Contact model arrays, state, builder and the one jitted contact pass (paper eq 17-24).
+
+Body index -1 = the fixed world (x=0, R=I, v=w=0; no accumulation).
+"""
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from .bvh import build_box_tree, build_sphere_tree, search_brute, search_tree, xf_point
+from .friction import asperity_vec
+from .geometry import N_TAGS, PolySurface
+from .normal import normal_force
+
+
+class ContactModel(NamedTuple):
+    use_tree: bool            # True: tree search, False: brute force (same result)
+    # master surfaces (nm), points (NP), sphere nodes (NS)
+    m_body: np.ndarray        # (nm,) int body index of each master surface (-1 world)
+    m_pt0: np.ndarray         # (nm+1,) int offsets into pts
+    pts: np.ndarray           # (NP,3) point positions in the master body frame (m)
+    pt_area: np.ndarray       # (NP,) tributary area A (m^2)
+    m_sph_root: np.ndarray    # (nm,) int root sphere node of each master surface
+    sph_c: np.ndarray         # (NS,3) sphere centre, master body frame (m)
+    sph_r: np.ndarray         # (NS,) radius (m), 0 at leaves
+    sph_child: np.ndarray     # (NS,2) int children (-1 leaf)
+    sph_pt: np.ndarray        # (NS,) int leaf point (global, -1 inner)
+    # slave surfaces (ns), vertices (NV), polygons (NG), box nodes (NB)
+    s_body: np.ndarray        # (ns,) int body index of each slave surface (-1 world)
+    s_poly0: np.ndarray       # (ns+1,) int offsets into polys
+    verts: np.ndarray         # (NV,3) slave body frame (m)
+    polys: np.ndarray         # (NG,4) int global vertex indices, CCW about normal, col 3 -1 = triangle
+    normals: np.ndarray       # (NG,3) outward unit normal, slave body frame
+    poly_tag: np.ndarray      # (NG,) int 0 plate, 1 stop, 2 rail
+    s_box_root: np.ndarray    # (ns,) int root box node of each slave surface
+    box_min: np.ndarray       # (NB,3) (m)
+    box_max: np.ndarray       # (NB,3) (m)
+    box_child: np.ndarray     # (NB,2) int children (-1 leaf)
+    box_poly: np.ndarray      # (NB,) int leaf polygon (global, -1 inner)
+    # pairs (npr); pair-points (NPP) = sum over pairs of the master's point count
+    pr_master: np.ndarray     # (npr,) int master surface
+    pr_slave: np.ndarray      # (npr,) int slave surface
+    pr_pp0: np.ndarray        # (npr+1,) int offsets into the pair-point state
+    k_p: np.ndarray           # (npr,) penalty stiffness per area (N/m^3)
+    c_p: np.ndarray           # (npr,) penalty damping per area (N s/m^3)
+    s_p: np.ndarray           # (npr,) separation damping factor (-)
+    mu: np.ndarray            # (npr,) friction coefficient (-)
+    k_a: np.ndarray           # (npr,) asperity spring stiffness per area (N/m^3)
+    v_s: np.ndarray           # (npr,) Coulomb-element saturation speed (m/s)
+    d_max: np.ndarray         # (npr,) max depth caught behind a polygon (m)
+
+
+class ContactState(NamedTuple):
+    anchor: np.ndarray        # (NPP,3) friction anchor, slave body frame (m) (committed)
+    in_contact: np.ndarray    # (NPP,) int8 1 = in contact at the last committed pass
+    pair_contacts: np.ndarray      # (npr,) int contacts per pair, last committed pass
+    pair_tag_contacts: np.ndarray  # (npr,3) int contacts per pair per poly tag, last committed pass
+    pair_force: np.ndarray    # (npr,3) world force on the master body, last committed pass (N)
+    pair_max_pen: np.ndarray  # (npr,) max depth, last committed pass (m)
+    counters: np.ndarray      # (2,) int exact point-polygon tests, node-pair visits (last pass)
+    best_d: np.ndarray        # (maxm,) work: depth per master point
+    best_poly: np.ndarray     # (maxm,) int work: polygon per master point (-1 none)
+    stack: np.ndarray         # (nstack,2) int work: descent stack
+    xf: np.ndarray            # (12,) work: master->slave transform
+    wv: np.ndarray            # (4,3) work vectors
+
+
+def build_contact_model(masters, slaves, pairs, use_tree=True):
+    """Build a ContactModel from Python descriptions.
+
+    masters: list of dict(body=int, points=(n,3), area=(n,) or scalar)
+    slaves:  list of dict(body=int, surface=PolySurface)
+    pairs:   list of dict(master=int, slave=int, k_p, c_p, s_p, mu, k_a, v_s, d_max)
+    """
+    m_body, m_pt0, pts, area, roots, sph = [], [0], [], [], [], [[], [], [], []]
+    ns0 = 0
+    for m in masters:
+        p = np.asarray(m["points"], float).reshape(-1, 3)
+        a = np.broadcast_to(np.asarray(m["area"], float), (len(p),))
+        c, r, ch, lf, _ = build_sphere_tree(p, ns0, m_pt0[-1])
+        for lst, arr in zip(sph, (c, r, ch, lf)):
+            lst.append(arr)
+        roots.append(ns0); ns0 += len(r)
+        m_body.append(int(m["body"])); pts.append(p); area.append(a); m_pt0.append(m_pt0[-1] + len(p))
+    s_body, s_poly0, verts, polys, normals, tags, broots, box = [], [0], [], [], [], [], [], [[], [], [], []]
+    nb0 = nv0 = 0
+    for s in slaves:
+        sf = s["surface"]
+        if not isinstance(sf, PolySurface):
+            sf = PolySurface(*sf)
+        bmin, bmax, ch, lf, _ = build_box_tree(sf.verts, sf.polys, nb0, s_poly0[-1])
+        for lst, arr in zip(box, (bmin, bmax, ch, lf)):
+            lst.append(arr)
+        broots.append(nb0); nb0 += len(lf)
+        q = sf.polys.copy(); q[q >= 0] += nv0; nv0 += len(sf.verts)
+        s_body.append(int(s["body"])); verts.append(sf.verts); polys.append(q); normals.append(sf.normals)
+        tags.append(sf.tags); s_poly0.append(s_poly0[-1] + len(q))
+    keys = ("k_p", "c_p", "s_p", "mu", "k_a", "v_s", "d_max")
+    pr_m = np.array([int(p["master"]) for p in pairs], np.int64)
+    pr_s = np.array([int(p["slave"]) for p in pairs], np.int64)
+    npts = np.diff(m_pt0)
+    pp0 = np.concatenate([[0], np.cumsum(npts[pr_m])]).astype(np.int64)
+    par = {k: np.array([float(p[k]) for p in pairs]) for k in keys}
+    if np.any(par["v_s"] <= 0) or np.any(par["d_max"] <= 0):
+        raise ValueError("v_s and d_max must be > 0")
+    i64 = lambda x: np.asarray(x, np.int64)  # noqa: E731
+    cm = ContactModel(
+        bool(use_tree), i64(m_body), i64(m_pt0), np.concatenate(pts), np.concatenate(area).astype(float),
+        i64(roots), np.concatenate(sph[0]), np.concatenate(sph[1]), np.concatenate(sph[2]), np.concatenate(sph[3]),
+        i64(s_body), i64(s_poly0), np.concatenate(verts), np.concatenate(polys), np.concatenate(normals),
+        np.concatenate(tags).astype(np.int64), i64(broots), np.concatenate(box[0]), np.concatenate(box[1]),
+        np.concatenate(box[2]), np.concatenate(box[3]), pr_m, pr_s, pp0, *(par[k] for k in keys))
+    return cm
+
+
+def _depth(child, root):
+    """Levels of the tree below root (1 = single leaf)."""
+    best, todo = 0, [(root, 1)]
+    while todo:
+        n, lv = todo.pop()
+        best = max(best, lv)
+        if child[n, 0] >= 0:
+            todo += [(child[n, 0], lv + 1), (child[n, 1], lv + 1)]
+    return best
+
+
+def init_contact_state(cm):
+    """Preallocated ContactState for cm (no contacts, anchors reset). Stack: a DFS pushing 2
+    per split holds <= 1 + (levels of both trees); doubled for margin."""
+    dm = [_depth(cm.sph_child, r) for r in cm.m_sph_root]
+    ds = [_depth(cm.box_child, r) for r in cm.s_box_root]
+    nstack = 2 * max([dm[a] + ds[b] for a, b in zip(cm.pr_master, cm.pr_slave)], default=1) + 8
+    npp = int(cm.pr_pp0[-1]); npr = len(cm.pr_master)
+    maxm = int(np.diff(cm.m_pt0).max()) if len(cm.m_body) else 1
+    return ContactState(np.zeros((npp, 3)), np.zeros(npp, np.int8), np.zeros(npr, np.int64),
+                        np.zeros((npr, N_TAGS), np.int64), np.zeros((npr, 3)), np.zeros(npr),
+                        np.zeros(2, np.int64), np.full(maxm, np.inf), np.full(maxm, -1, np.int64),
+                        np.zeros((nstack, 2), np.int64), np.zeros(12), np.zeros((4, 3)))
+
+
+def make_contact(masters, slaves, pairs, use_tree=True):
+    """(ContactModel, ContactState) ready for contact_pass."""
+    cm = build_contact_model(masters, slaves, pairs, use_tree)
+    return cm, init_contact_state(cm)
+
+
+# ---------------------------------------------------------------- jitted
+@njit(cache=True)
+def _set_xform(xf, x, R, mb, sb):
+    """xf = (R_s^T R_m row-major, R_s^T (x_m - x_s)); body -1 = world."""
+    for i in range(3):
+        for j in range(3):
+            acc = 0.0
+            for k in range(3):
+                rs = R[sb, k, i] if sb >= 0 else (1.0 if k == i else 0.0)
+                rm = R[mb, k, j] if mb >= 0 else (1.0 if k == j else 0.0)
+                acc += rs * rm
+            xf[3 * i + j] = acc
+    for i in range(3):
+        acc = 0.0
+        for k in range(3):
+            rs = R[sb, k, i] if sb >= 0 else (1.0 if k == i else 0.0)
+            dx = (x[mb, k] if mb >= 0 else 0.0) - (x[sb, k] if sb >= 0 else 0.0)
+            acc += rs * dx
+        xf[9 + i] = acc
+
+
+@njit(cache=True)
+def search_pair(cm, cs, p, x, R, use_tree):
+    """Fill cs.best_d / cs.best_poly (index = master point - m_pt0) for pair p; returns (i0, n)."""
+    ms = cm.pr_master[p]; ss = cm.pr_slave[p]
+    _set_xform(cs.xf, x, R, cm.m_body[ms], cm.s_body[ss])
+    i0 = cm.m_pt0[ms]; i1 = cm.m_pt0[ms + 1]
+    for k in range(i1 - i0):
+        cs.best_d[k] = np.inf
+        cs.best_poly[k] = -1
+    q0 = cm.s_poly0[ss]; q1 = cm.s_poly0[ss + 1]
+    if use_tree:
+        search_tree(cm.pts, i0, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.m_sph_root[ms],
+                    cm.box_min, cm.box_max, cm.box_child, cm.box_poly, cm.s_box_root[ss],
+                    cs.xf, cm.verts, cm.polys, cm.normals, cm.d_max[p], cs.best_d, cs.best_poly,
+                    cs.stack, cs.counters)
+    else:
+        search_brute(cm.pts, i0, i1, cs.xf, cm.verts, cm.polys, cm.normals, q0, q1, cm.d_max[p],
+                     cs.best_d, cs.best_poly, cs.counters)
+    return i0, i1 - i0
+
+
+@njit(cache=True)
+def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
+    """One contact pass over all pairs; adds contact forces to F (world) and T (body frame).
+
+    Per contact (point p of master body m below polygon j of slave body s, in the slave frame):
+    depth d, normal n, d_dot = -v_rel.n with v_rel = R_s^T (p_dot - v_s) - w_s x p_s and
+    p_dot = v_m + R_m (w_m x r) (eq 17); F_normal eq 21; friction asperity_vec with anchor in the
+    slave frame; f = R_s (F_normal n + f_t) acts on m at r (T_m += r x R_m^T f) and -f on s at
+    the same point (T_s += p_s x (-(F_normal n + f_t))), eq 19-20.
+    commit: store anchors, in-contact flags and per-pair counters (corrector); else anchors are
+    trial values (predictor). dt (s) is used for the slip dissipation rate.
+    Returns (energy J = normal + asperity spring, dissipated power W, max depth m, n_contacts).
+    """
+    e_tot = 0.0; p_tot = 0.0; pen = 0.0; n_tot = 0
+    cs.counters[0] = 0; cs.counters[1] = 0
+    pc = cs.wv[0]; vt = cs.wv[1]; ft = cs.wv[2]; an = cs.wv[3]
+    npr = cm.pr_master.shape[0]
+    for p in range(npr):
+        ms = cm.pr_master[p]; ss = cm.pr_slave[p]
+        mb = cm.m_body[ms]; sb = cm.s_body[ss]
+        i0, m = search_pair(cm, cs, p, x, R, cm.use_tree)
+        xf = cs.xf
+        q0 = cm.pr_pp0[p]
+        kp = cm.k_p[p]; cp = cm.c_p[p]; sp = cm.s_p[p]; mu = cm.mu[p]; ka = cm.k_a[p]; vs = cm.v_s[p]
+        nc = 0; t0 = 0; t1 = 0; t2 = 0; fsx = 0.0; fsy = 0.0; fsz = 0.0; ppen = 0.0
+        for k in range(m):
+            slot = q0 + k
+            j = cs.best_poly[k]
+            if j < 0:
+                if commit:
+                    cs.in_contact[slot] = 0
+                    cs.anchor[slot, 0] = 0.0; cs.anchor[slot, 1] = 0.0; cs.anchor[slot, 2] = 0.0
+                continue
+            d = cs.best_d[k]
+            i = i0 + k
+            rx = cm.pts[i, 0]; ry = cm.pts[i, 1]; rz = cm.pts[i, 2]
+            psx, psy, psz = xf_point(xf, rx, ry, rz)
+            nx = cm.normals[j, 0]; ny = cm.normals[j, 1]; nz = cm.normals[j, 2]
+            # master point world velocity p_dot = v_m + R_m (w_m x r)
+            if mb >= 0:
+                cx = w[mb, 1] * rz - w[mb, 2] * ry
+                cy = w[mb, 2] * rx - w[mb, 0] * rz
+                cz = w[mb, 0] * ry - w[mb, 1] * rx
+                vx = v[mb, 0] + R[mb, 0, 0] * cx + R[mb, 0, 1] * cy + R[mb, 0, 2] * cz
+                vy = v[mb, 1] + R[mb, 1, 0] * cx + R[mb, 1, 1] * cy + R[mb, 1, 2] * cz
+                vz = v[mb, 2] + R[mb, 2, 0] * cx + R[mb, 2, 1] * cy + R[mb, 2, 2] * cz
+            else:
+                vx = 0.0; vy = 0.0; vz = 0.0
+            # relative velocity in the slave frame
+            if sb >= 0:
+                dx = vx - v[sb, 0]; dy = vy - v[sb, 1]; dz = vz - v[sb, 2]
+                ux = R[sb, 0, 0] * dx + R[sb, 1, 0] * dy + R[sb, 2, 0] * dz
+                uy = R[sb, 0, 1] * dx + R[sb, 1, 1] * dy + R[sb, 2, 1] * dz
+                uz = R[sb, 0, 2] * dx + R[sb, 1, 2] * dy + R[sb, 2, 2] * dz
+                ux -= w[sb, 1] * psz - w[sb, 2] * psy
+                uy -= w[sb, 2] * psx - w[sb, 0] * psz
+                uz -= w[sb, 0] * psy - w[sb, 1] * psx
+            else:
+                ux = vx; uy = vy; uz = vz
+            vn = ux * nx + uy * ny + uz * nz
+            A = cm.pt_area[i]
+            fn, en, pn = normal_force(A, kp, cp, sp, d, -vn)
+            # friction in the tangent plane at the projected contact point
+            pc[0] = psx + d * nx; pc[1] = psy + d * ny; pc[2] = psz + d * nz
+            vt[0] = ux - vn * nx; vt[1] = uy - vn * ny; vt[2] = uz - vn * nz
+            if cs.in_contact[slot] != 0:
+                an[0] = cs.anchor[slot, 0]; an[1] = cs.anchor[slot, 1]; an[2] = cs.anchor[slot, 2]
+            else:
+                an[0] = pc[0]; an[1] = pc[1]; an[2] = pc[2]
+            es, pf = asperity_vec(pc, vt, an, cm.normals[j], ka * A, mu * fn, vs, dt, ft, an)
+            if commit:
+                cs.anchor[slot, 0] = an[0]; cs.anchor[slot, 1] = an[1]; cs.anchor[slot, 2] = an[2]
+                cs.in_contact[slot] = 1
+            # total force on the master point, slave frame then world
+            gx = fn * nx + ft[0]; gy = fn * ny + ft[1]; gz = fn * nz + ft[2]
+            if sb >= 0:
+                fx = R[sb, 0, 0] * gx + R[sb, 0, 1] * gy + R[sb, 0, 2] * gz
+                fy = R[sb, 1, 0] * gx + R[sb, 1, 1] * gy + R[sb, 1, 2] * gz
+                fz = R[sb, 2, 0] * gx + R[sb, 2, 1] * gy + R[sb, 2, 2] * gz
+                F[sb, 0] -= fx; F[sb, 1] -= fy; F[sb, 2] -= fz
+                T[sb, 0] -= psy * gz - psz * gy
+                T[sb, 1] -= psz * gx - psx * gz
+                T[sb, 2] -= psx * gy - psy * gx
+            else:
+                fx = gx; fy = gy; fz = gz
+            if mb >= 0:
+                F[mb, 0] += fx; F[mb, 1] += fy; F[mb, 2] += fz
+                lx = R[mb, 0, 0] * fx + R[mb, 1, 0] * fy + R[mb, 2, 0] * fz
+                ly = R[mb, 0, 1] * fx + R[mb, 1, 1] * fy + R[mb, 2, 1] * fz
+                lz = R[mb, 0, 2] * fx + R[mb, 1, 2] * fy + R[mb, 2, 2] * fz
+                T[mb, 0] += ry * lz - rz * ly
+                T[mb, 1] += rz * lx - rx * lz
+                T[mb, 2] += rx * ly - ry * lx
+            e_tot += en + es; p_tot += pn + pf
+            nc += 1
+            tg = cm.poly_tag[j]
+            if tg == 0:
+                t0 += 1
+            elif tg == 1:
+                t1 += 1
+            elif tg == 2:
+                t2 += 1
+            fsx += fx; fsy += fy; fsz += fz
+            if d > ppen:
+                ppen = d
+        if commit:
+            cs.pair_contacts[p] = nc
+            cs.pair_tag_contacts[p, 0] = t0; cs.pair_tag_contacts[p, 1] = t1; cs.pair_tag_contacts[p, 2] = t2
+            cs.pair_force[p, 0] = fsx; cs.pair_force[p, 1] = fsy; cs.pair_force[p, 2] = fsz
+            cs.pair_max_pen[p] = ppen
+        n_tot += nc
+        if ppen > pen:
+            pen = ppen
+    return e_tot, p_tot, pen, n_tot
+
+
+# ---------------------------------------------------------------- python helpers
+def find_contacts(cm, cs, pair, x, R, use_tree=None):
+    """Contact set of one pair (for tests / diagnostics): dict of arrays
+    point (global index), poly, depth, normal (slave frame), position (projected, slave frame)."""
+    ut = cm.use_tree if use_tree is None else bool(use_tree)
+    i0, m = search_pair(cm, cs, pair, np.asarray(x, float), np.asarray(R, float), ut)
+    k = np.nonzero(cs.best_poly[:m] >= 0)[0]
+    j = cs.best_poly[k].copy(); d = cs.best_d[k].copy()
+    xf = cs.xf
+    Rr = xf[:9].reshape(3, 3); t = xf[9:]
+    ps = cm.pts[i0 + k] @ Rr.T + t
+    n = cm.normals[j]
+    return dict(point=i0 + k, poly=j, depth=d, normal=n, position=ps + d[:, None] * n)

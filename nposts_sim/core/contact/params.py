@@ -1,0 +1,49 @@
+"""Wheel-pan contact parameters from the reference-rig data sheet (build time, numpy)."""
+import numpy as np
+
+G = 9.81                                   # m/s^2
+HULL_MASS, ARM_MASS, WHEEL_MASS = 25000.0, 75.26, 70.0   # kg (data sheet)
+STATIC_WHEEL_LOAD = (HULL_MASS + 12 * (ARM_MASS + WHEEL_MASS)) * G / 12.0  # N, ~21.86 kN
+
+
+def patch_sums(radius, n_circ, n_width, width, deflection, n_phase=64):
+    """Phase-averaged discrete sums of a wheel pressed `deflection` (m) into a flat plane:
+    S1 = <sum A_i d_i> (m^3), S0 = <sum_{d_i>0} A_i> (m^2), n0 = <number of points in contact>.
+    Averaged over n_phase rotations of the point ring within one angular spacing."""
+    A = 2 * np.pi * radius / n_circ * width / n_width
+    s1 = s0 = n0 = 0.0
+    for ph in (np.arange(n_phase) + 0.5) / n_phase:
+        phi = 2 * np.pi * (np.arange(n_circ) + ph) / n_circ
+        d = deflection - radius * (1.0 + np.sin(phi))   # plane at z = -radius + deflection
+        c = d > 0
+        s1 += A * n_width * d[c].sum(); s0 += A * n_width * c.sum(); n0 += n_width * c.sum()
+    return s1 / n_phase, s0 / n_phase, n0 / n_phase
+
+
+def wheel_pan_parameters(n_circ=144, n_width=4, radius=0.35, width=0.22, load=STATIC_WHEEL_LOAD,
+                         deflection=0.010, zeta=0.10, mass=WHEEL_MASS + ARM_MASS, s_p=0.2, mu=0.6,
+                         stick=1.0e-3, d_max=0.05):
+    """Per-unit-area penalty/friction parameters for the wheel points of `wheel_points(radius,
+    width, n_circ, n_width)` on a pan.
+
+    Derivation (W = load, delta = deflection, S1, S0 from patch_sums, i.e. the discrete contact
+    patch at static deflection, phase-averaged):
+      k_p = W / S1                      static balance sum A k_p d_i = W           (N/m^3)
+      k_eff = k_p S0                    tangent normal stiffness dF/d(delta)        (N/m)
+                                        (continuum: 1.5 W / delta)
+      c_p = 2 zeta sqrt(k_eff m) / S0   zeta of critical on m = wheel + arm mass    (N s/m^3)
+      k_a = mu W / (stick S0)           total asperity stiffness k_a S0 reaches mu W at `stick` (N/m^3)
+      v_s = stick sqrt(k_a S0 / m) / 2  Coulomb-element slope mu W / v_s = critical damping of
+                                        the stick mode (k_a S0, m)                   (m/s)
+    Defaults (n_circ=144, n_width=4): k_p ~ 9.1e7 N/m^3, c_p ~ 1.2e5 N s/m^3, k_a ~ 3.6e8 N/m^3,
+    v_s ~ 0.15 m/s, s_p 0.2, mu 0.6, d_max 0.05 m. Returns a dict usable as a pair description
+    (k_p c_p s_p mu k_a v_s d_max) plus the derived k_eff, c_eff, S0, S1, n_contact.
+    """
+    s1, s0, n0 = patch_sums(radius, n_circ, n_width, width, deflection)
+    k_p = load / s1
+    k_eff = k_p * s0
+    c_eff = 2.0 * zeta * np.sqrt(k_eff * mass)
+    k_a = mu * load / (stick * s0)
+    v_s = 0.5 * stick * np.sqrt(k_a * s0 / mass)
+    return dict(k_p=k_p, c_p=c_eff / s0, s_p=s_p, mu=mu, k_a=k_a, v_s=v_s, d_max=d_max,
+                k_eff=k_eff, c_eff=c_eff, S0=s0, S1=s1, n_contact=n0, load=load)

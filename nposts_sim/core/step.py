@@ -1,0 +1,217 @@
+"""The time loop: the paper's explicit solution procedure (section 6, step 2), in Numba.
+
+for each step:
+  2a   save_last                      last-step values := current values
+  2b   for pass in (predictor, corrector):
+         i    clear_forces
+         ii   element_forces          gravity, joints, trusses, rotational springs, contact
+         iii  integrate_pass          trapezoid (eq 1-5)
+         iv   apply_prescribed        prescribed motion constraints
+       update_energy, check_health, record
+Only the effects a model contains are evaluated (Model.eff flags).
+"""
+from collections import namedtuple
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .config import JIT, JIT_INLINE
+from .contact.kernel import contact_pass
+from .energy import energy_ratio, update_energy
+from .gravity import gravity_forces
+from .integrate import integrate_pass, save_last
+from .joints import pin_forces
+from .model import (E_CONTACT, E_DISS, E_SPRING, EFF_CONTACT, EFF_GRAVITY, EFF_PINS,
+                    EFF_ROTSPRING, EFF_RS_DAMPING, EFF_RS_FRICTION, EFF_RS_STOPS, EFF_TRUSS, NE,
+                    PAR_DT, PAR_ENERGY_BOUND, PAR_VMAX, PAR_WMAX)
+from .prescribed import apply_prescribed
+from .rotspring import rotspring_forces
+from .springs import truss_forces
+
+# status codes (State.status[0])
+OK, NONFINITE, RUNAWAY_SPEED, ENERGY_BOUND, RUNAWAY_SPIN = 0, 1, 2, 3, 4
+STATUS_TEXT = ("ok", "non-finite state", "speed above bound", "energy ratio out of bound",
+               "angular speed above bound")
+
+Recording = namedtuple("Recording", [
+    "t",     # (nout,) s
+    "x",     # (nout,nb,3)
+    "R",     # (nout,nb,3,3)
+    "v",     # (nout,nb,3)
+    "w",     # (nout,nb,3) body frame
+    "rs",    # (nout,nrs,4) theta, rate, moment, friction moment
+    "pr",    # (nout,npr,4) s, s_dot, s_ddot, load force
+    "E",     # (nout,NE+2) energies, ratio, max contact penetration
+    "gap",   # (nout,) largest pin gap (m)
+    "n",     # (1,) int64 records written
+])
+
+
+def empty_recording(nout, nb, nrs, npr):
+    return Recording(t=np.zeros(nout), x=np.zeros((nout, nb, 3)), R=np.zeros((nout, nb, 3, 3)),
+                     v=np.zeros((nout, nb, 3)), w=np.zeros((nout, nb, 3)),
+                     rs=np.zeros((nout, nrs, 4)), pr=np.zeros((nout, npr, 4)),
+                     E=np.zeros((nout, NE + 2)), gap=np.zeros(nout),
+                     n=np.zeros(1, dtype=np.int64))
+
+
+@njit(**JIT_INLINE)
+def clear_forces(F, T):
+    for b in range(F.shape[0]):
+        for i in range(3):
+            F[b, i] = 0.0
+            T[b, i] = 0.0
+
+
+@njit(**JIT_INLINE)
+def check_health(x, v, w, E, par):
+    """Status code and the offending body (-1 if none)."""
+    vmax2 = par[PAR_VMAX] * par[PAR_VMAX]
+    wmax2 = par[PAR_WMAX] * par[PAR_WMAX]
+    for b in range(x.shape[0]):
+        v2 = v[b, 0] * v[b, 0] + v[b, 1] * v[b, 1] + v[b, 2] * v[b, 2]
+        w2 = w[b, 0] * w[b, 0] + w[b, 1] * w[b, 1] + w[b, 2] * w[b, 2]
+        x2 = x[b, 0] + x[b, 1] + x[b, 2]
+        if not (math.isfinite(v2) and math.isfinite(w2) and math.isfinite(x2)):
+            return NONFINITE, b
+        if v2 > vmax2:
+            return RUNAWAY_SPEED, b
+        if w2 > wmax2:
+            return RUNAWAY_SPIN, b
+    bound = par[PAR_ENERGY_BOUND]
+    if bound > 0.0:
+        r = energy_ratio(E)
+        if not (abs(r - 1.0) <= bound):
+            return ENERGY_BOUND, -1
+    return OK, -1
+
+
+@njit(**JIT)
+def record(s, rec, pen):
+    k = rec.n[0]
+    if k >= rec.t.shape[0]:
+        return
+    rec.t[k] = s.t[0]
+    rec.x[k] = s.x
+    rec.R[k] = s.R
+    rec.v[k] = s.v
+    rec.w[k] = s.w
+    rec.rs[k] = s.rs_out
+    for p in range(s.pr_s.shape[0]):
+        rec.pr[k, p, 0] = s.pr_s[p, 0]
+        rec.pr[k, p, 1] = s.pr_s[p, 1]
+        rec.pr[k, p, 2] = s.pr_s[p, 2]
+        rec.pr[k, p, 3] = s.pr_f[p]
+    rec.E[k, :NE] = s.E
+    rec.E[k, NE] = energy_ratio(s.E)
+    rec.E[k, NE + 1] = pen
+    g = 0.0
+    for j in range(s.pin_gap.shape[0]):
+        g = max(g, s.pin_gap[j])
+    rec.gap[k] = g
+    rec.n[0] = k + 1
+
+
+@njit(**JIT)
+def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
+    """Advance nsteps; drive (nsteps+1, npr, 3) holds s, s_dot, s_ddot of every prescribed
+    body at each step boundary (row 0 = now). Records every rec_every steps. Returns the
+    number of steps taken (< nsteps when the health check stopped the run).
+    probe=True evaluates the element forces and energies at the current state and returns.
+    """
+    # Bind the arrays once: kernels take plain arrays (passing the Model/State tuples down
+    # costs a reference-count operation per member per call, see config.py).
+    mass = m.mass
+    inv_mass = m.inv_mass
+    inertia = m.inertia
+    inv_inertia = m.inv_inertia
+    rigid = m.rigid
+    free = m.free
+    g = m.gravity
+    par = m.par
+    eff = m.eff
+    x = s.x
+    v = s.v
+    a0 = s.a0
+    R = s.R
+    w = s.w
+    dw0 = s.dw0
+    xl = s.xl
+    vl = s.vl
+    Rl = s.Rl
+    wl = s.wl
+    F = s.F
+    T = s.T
+    E = s.E
+    P = s.P
+    dt = par[PAR_DT]
+    gravity = eff[EFF_GRAVITY] == 1
+    pins = eff[EFF_PINS] == 1
+    trusses = eff[EFF_TRUSS] == 1
+    rotsprings = eff[EFF_ROTSPRING] == 1
+    contact = eff[EFF_CONTACT] == 1
+    damping = eff[EFF_RS_DAMPING] == 1
+    friction = eff[EFF_RS_FRICTION] == 1
+    stops = eff[EFF_RS_STOPS] == 1
+    pen = 0.0
+    for k in range(nsteps if not probe else 1):
+        if not probe:
+            save_last(x, v, R, w, xl, vl, Rl, wl)                          # 2a
+        for ci in range(2 if not probe else 1):                            # 2b
+            corrector = (ci == 1) or probe
+            commit = corrector and not probe
+            clear_forces(F, T)                                             # 2b.i
+            espring = 0.0                                                  # 2b.ii
+            econtact = 0.0
+            pdiss = 0.0
+            if gravity:
+                gravity_forces(mass, g, F)
+            if pins:
+                e, p = pin_forces(m.pin_b1, m.pin_b2, m.pin_r1, m.pin_r2, m.pin_axis, m.pin_k,
+                                  m.pin_c, x, R, v, w, F, T, s.pin_gap, corrector)
+                espring += e
+                pdiss += p
+            if trusses:
+                e, p = truss_forces(m.tr_b1, m.tr_b2, m.tr_r1, m.tr_r2, m.tr_k, m.tr_c, m.tr_l0,
+                                    m.tr_tension, x, R, v, w, F, T)
+                espring += e
+                pdiss += p
+            if rotsprings:
+                e, p, slip = rotspring_forces(
+                    m.rs_b1, m.rs_b2, m.rs_a1, m.rs_u1, m.rs_u2, m.rs_th0, m.rs_kx, m.rs_ky,
+                    m.rs_kc, m.rs_kn, m.rs_dx, m.rs_dy, m.rs_dn, m.rs_dimp, m.rs_fm, m.rs_fk,
+                    m.rs_fvs, m.rs_lo, m.rs_hi, m.rs_sk, m.rs_sc, damping, friction, stops, dt,
+                    R, w, T, s.rs_anchor, s.rs_out, commit)
+                espring += e
+                pdiss += p
+                E[E_DISS] += slip
+            if contact:
+                e, p, pen, _ = contact_pass(cm, cs, x, R, v, w, F, T, dt, commit)
+                econtact += e
+                pdiss += p
+            if corrector:
+                E[E_SPRING] = espring
+                E[E_CONTACT] = econtact
+            if probe:
+                clear_forces(F, T)
+                return 0
+            integrate_pass(inv_mass, inertia, inv_inertia, rigid, free, dt, x, v, a0, R, w,
+                           dw0, xl, vl, Rl, wl, F, T, s.Rinc, corrector)   # 2b.iii
+            pw = apply_prescribed(m.pr_body, m.pr_axis, m.pr_base, mass, g, drive,
+                                  k + ci, k + 1, x, v, a0, R, Rl, w, F, s.pr_s, s.pr_f,
+                                  corrector)                               # 2b.iv
+            P[ci, 0] = pdiss
+            P[ci, 1] = pw
+        s.t[0] += dt
+        update_energy(mass, inertia, rigid, g, x, v, w, E, P, dt)
+        code, body = check_health(x, v, w, E, par)
+        if code != OK:
+            s.status[0] = code
+            s.status[1] = k
+            s.status[2] = body
+            return k
+        if (k + 1) % rec_every == 0:
+            record(s, rec, pen)
+    return nsteps

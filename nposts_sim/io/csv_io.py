@@ -1,0 +1,156 @@
+"""CSV files with units in the headers.
+
+* Road-arm angles: ``t_s,L1_deg,...,R6_deg`` - time in s and the 12 road-arm angles in
+  DEGREES (as the paper plots them); in memory the project uses radians, the conversion
+  happens only here.
+* Generic tables: :func:`write_table_csv` (header names should carry their unit, e.g.
+  ``rms_deg``).
+* :func:`read_numeric_csv`: the checked reader behind every numeric CSV input (also used by
+  :class:`nposts_sim.rig.excitations.CsvMotion`); errors name the file, line and column.
+
+Floats are written with ``repr`` precision (17 significant digits), so a write/read round
+trip is exact apart from the deg<->rad scaling.
+"""
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from nposts_sim.errors import InputError
+
+POST_NAMES = ("L1", "L2", "L3", "L4", "L5", "L6", "R1", "R2", "R3", "R4", "R5", "R6")
+ARMS_HEADER = ("t_s",) + tuple(f"{p}_deg" for p in POST_NAMES)
+
+
+def _fmt(x) -> str:
+    if isinstance(x, str):
+        return x
+    if isinstance(x, (bool, np.bool_)):
+        return str(bool(x))
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    if isinstance(x, (float, np.floating)):
+        return repr(float(x))
+    return str(x)
+
+
+def _open_for_write(path):
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return open(path, "w", newline="")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write ({exc.strerror or exc})") from None
+
+
+def write_table_csv(path, header, rows) -> Path:
+    """Write a header row and data rows (sequences; floats at full precision)."""
+    header = [str(h) for h in header]
+    with _open_for_write(path) as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(header)
+        for i, row in enumerate(rows):
+            row = list(row)
+            if len(row) != len(header):
+                raise InputError(f"{path}: row {i} has {len(row)} values but the header has "
+                                 f"{len(header)} columns")
+            w.writerow([_fmt(v) for v in row])
+    return Path(path)
+
+
+def write_arms_csv(path, t, theta_rad) -> Path:
+    """Write ``t_s`` and the 12 road-arm angles converted to degrees (``L1_deg..R6_deg``)."""
+    t = np.asarray(t, dtype=float).reshape(-1)
+    th = np.asarray(theta_rad, dtype=float)
+    if th.ndim != 2 or th.shape[1] != 12 or th.shape[0] != t.shape[0]:
+        raise InputError(f"write_arms_csv({path}): theta_rad must have shape ({t.shape[0]}, 12), "
+                         f"got {th.shape}")
+    deg = np.degrees(th)
+    with _open_for_write(path) as fh:
+        fh.write(",".join(ARMS_HEADER) + "\n")
+        for k in range(t.shape[0]):
+            fh.write(repr(float(t[k])) + "," + ",".join(repr(float(v)) for v in deg[k]) + "\n")
+    return Path(path)
+
+
+def read_numeric_csv(path):
+    """Read a CSV with one header line and numeric rows.
+
+    Blank lines and lines starting with ``#`` are skipped. Returns
+    ``(header list[str], data (n, ncols) float, lines (n,) int)`` where ``lines`` holds the
+    1-based file line number of each data row (for error messages). InputError names the
+    file, line and column for a wrong field count, a non-number or a non-finite value.
+    """
+    path = Path(path)
+    name = path.name
+    try:
+        fh = open(path, newline="")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    header = None
+    rows, lines = [], []
+    with fh:
+        for lineno, rec in enumerate(csv.reader(fh), start=1):
+            if not rec or all(not f.strip() for f in rec) or rec[0].lstrip().startswith("#"):
+                continue
+            if header is None:
+                header = [f.strip() for f in rec]
+                if any(not h for h in header):
+                    raise InputError(f"{name}: line {lineno}: empty column name in header {header}")
+                dup = sorted({h for h in header if header.count(h) > 1})
+                if dup:
+                    raise InputError(f"{name}: line {lineno}: duplicate column(s) {dup} in header")
+                continue
+            if len(rec) != len(header):
+                raise InputError(f"{name}: line {lineno}: expected {len(header)} values "
+                                 f"({','.join(header)}), got {len(rec)}")
+            vals = []
+            for col, f in zip(header, rec):
+                try:
+                    v = float(f)
+                except ValueError:
+                    raise InputError(f"{name}: line {lineno}, column '{col}': {f.strip()!r} is not "
+                                     "a number") from None
+                if not math.isfinite(v):
+                    raise InputError(f"{name}: line {lineno}, column '{col}': value {f.strip()!r} is "
+                                     "not finite")
+                vals.append(v)
+            rows.append(vals)
+            lines.append(lineno)
+    if header is None:
+        raise InputError(f"{name}: empty file (no header line)")
+    if not rows:
+        raise InputError(f"{name}: no data rows after the header")
+    return header, np.asarray(rows, dtype=float), np.asarray(lines, dtype=int)
+
+
+def read_arms_csv(path):
+    """Read a file written by :func:`write_arms_csv`: ``(t (n,) s, theta_rad (n, 12))``.
+
+    The header must be exactly ``t_s,L1_deg,...,R6_deg``; time must be strictly increasing.
+    """
+    header, data, lines = read_numeric_csv(path)
+    name = Path(path).name
+    missing = [c for c in ARMS_HEADER if c not in header]
+    if missing:
+        raise InputError(f"{name}: missing column(s) {missing}; expected header {','.join(ARMS_HEADER)}")
+    extra = [c for c in header if c not in ARMS_HEADER]
+    if extra:
+        raise InputError(f"{name}: unexpected column(s) {extra}; expected header {','.join(ARMS_HEADER)}")
+    idx = [header.index(c) for c in ARMS_HEADER]
+    t = data[:, idx[0]]
+    bad = np.nonzero(np.diff(t) <= 0.0)[0]
+    if bad.size:
+        k = bad[0] + 1
+        raise InputError(f"{name}: line {lines[k]}, column 't_s': time {t[k]!r} s is not greater than "
+                         f"the previous row's {t[k - 1]!r} s; time must be strictly increasing")
+    return t.copy(), np.radians(data[:, idx[1:]])
+
+
+def read_table_csv(path):
+    """Read a numeric table: ``(header, data (n, ncols))``."""
+    header, data, _ = read_numeric_csv(path)
+    return header, data

@@ -1,0 +1,127 @@
+"""Run plots in the manner of the paper's Figures 13-20 (matplotlib, Agg, no pyplot state).
+
+* :func:`plot_run` - top panel: the 12 post inputs (mm) against time; below, a 6 x 2 grid
+  of road-arm angles (deg), left column L1..L6, right column R1..R6, each with its rest
+  angle drawn as a dashed line (default: the arm's angle at the first sample, i.e. the
+  settled state at t = 0).
+* :func:`plot_compare` - measured vs simulated road-arm angle per arm (Figures 14/16/18/20).
+
+Inputs are SI (m, rad); conversion to mm / deg happens here. Figures are built with
+``matplotlib.figure.Figure`` + the Agg canvas, so this is safe to call from any thread
+(e.g. a ROS node) and never opens a window.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from nposts_sim.errors import InputError
+
+POST_NAMES = ("L1", "L2", "L3", "L4", "L5", "L6", "R1", "R2", "R3", "R4", "R5", "R6")
+
+
+def _figure(figsize):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, dpi=100, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _arr(name, a, n=None):
+    a = np.asarray(a, dtype=float)
+    if a.ndim != 2 or a.shape[1] != 12 or (n is not None and a.shape[0] != n):
+        want = f"({n}, 12)" if n is not None else "(n, 12)"
+        raise InputError(f"plot: {name} must have shape {want}, got {a.shape}")
+    return a
+
+
+def _save(fig, path_png):
+    path = Path(path_png)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, format="png")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write plot ({exc.strerror or exc})") from None
+    return path
+
+
+def _finish_arm_axes(axes, t):
+    for j, ax in enumerate(axes):
+        ax.set_title(f"road arm {POST_NAMES[j]}", fontsize=9, loc="left")
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelsize=8)
+        if j % 6 == 5:
+            ax.set_xlabel("time (s)")
+        else:
+            ax.tick_params(labelbottom=False)
+        if j < 6:
+            ax.set_ylabel("angle (deg)", fontsize=8)
+    if len(t):
+        axes[0].set_xlim(float(t[0]), float(t[-1]))
+
+
+def plot_run(path_png, t, post_z, theta_rad, title, rest_rad=None, figsize=(12.0, 15.0)) -> Path:
+    """Input motion (mm) and the 12 road-arm angles (deg) against time, written to a PNG.
+
+    ``t`` (n,) s, ``post_z`` (n, 12) m, ``theta_rad`` (n, 12) rad. ``rest_rad``: scalar or
+    (12,) rest angle(s) to mark; default ``theta_rad[0]``.
+    """
+    t = np.asarray(t, dtype=float).reshape(-1)
+    z = _arr("post_z", post_z, t.size)
+    th = _arr("theta_rad", theta_rad, t.size)
+    rest = np.degrees(np.broadcast_to(th[0] if rest_rad is None else np.asarray(rest_rad, float), (12,)))
+    fig = _figure(figsize)
+    gs = fig.add_gridspec(7, 2, height_ratios=[1.4] + [1.0] * 6)
+    ax0 = fig.add_subplot(gs[0, :])
+    colors = [f"C{i % 6}" for i in range(12)]
+    for j in range(12):
+        ax0.plot(t, z[:, j] * 1e3, color=colors[j], lw=1.0, ls="-" if j < 6 else "--",
+                 label=POST_NAMES[j])
+    ax0.set_ylabel("post input (mm)")
+    ax0.set_xlabel("time (s)")
+    ax0.set_title("input motion (solid: left, dashed: right)", fontsize=9, loc="left")
+    ax0.grid(True, alpha=0.3)
+    ax0.legend(ncol=12, fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False,
+               handlelength=1.5, columnspacing=0.8)
+    axes = [fig.add_subplot(gs[1 + j % 6, j // 6], sharex=ax0) for j in range(12)]
+    deg = np.degrees(th)
+    for j, ax in enumerate(axes):
+        ax.plot(t, deg[:, j], color="C0", lw=1.0)
+        ax.axhline(rest[j], color="0.4", lw=0.8, ls="--", label=f"rest {rest[j]:.1f} deg")
+        lo, hi = min(deg[:, j].min(initial=rest[j]), rest[j]), max(deg[:, j].max(initial=rest[j]), rest[j])
+        pad = max(0.5, 0.1 * (hi - lo))
+        ax.set_ylim(lo - pad, hi + pad)
+        ax.legend(fontsize=7, loc="upper right", frameon=False)
+    _finish_arm_axes(axes, t)
+    fig.suptitle(title)
+    return _save(fig, path_png)
+
+
+def plot_compare(path_png, t, measured, simulated, title, t_sim=None, labels=("experiment", "simulation"),
+                 figsize=(12.0, 13.0)) -> Path:
+    """Measured vs simulated road-arm angle (deg) per arm, 6 x 2 grid (L left, R right).
+
+    ``measured`` (n, 12) rad on ``t`` (n,) s; ``simulated`` (m, 12) rad on ``t_sim``
+    (default ``t``).
+    """
+    t = np.asarray(t, dtype=float).reshape(-1)
+    ts = t if t_sim is None else np.asarray(t_sim, dtype=float).reshape(-1)
+    me = np.degrees(_arr("measured", measured, t.size))
+    si = np.degrees(_arr("simulated", simulated, ts.size))
+    fig = _figure(figsize)
+    gs = fig.add_gridspec(6, 2)
+    first = fig.add_subplot(gs[0, 0])
+    axes = [first] + [None] * 11
+    for j in range(1, 12):
+        axes[j] = fig.add_subplot(gs[j % 6, j // 6], sharex=first)
+    for j, ax in enumerate(axes):
+        ax.plot(t, me[:, j], color="k", lw=1.0, label=labels[0])
+        ax.plot(ts, si[:, j], color="C3", lw=1.0, ls="--", label=labels[1])
+        if j == 0:
+            ax.legend(fontsize=8, loc="upper right", frameon=False)
+    _finish_arm_axes(axes, t if t.size else ts)
+    fig.suptitle(title)
+    return _save(fig, path_png)

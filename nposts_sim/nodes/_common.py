@@ -1,0 +1,162 @@
+"""Helpers shared by the nodes: QoS profiles, read-only parameter tables, and a
+subscription that reports the publisher's gid.
+
+rclpy (Jazzy, 7.1.x) delivers MessageInfo as a dict of timestamps and sequence numbers only;
+rmw's `publisher_gid` is dropped by the binding. `GidSubscription` takes the serialized
+message through rcl itself (`rcl_take_serialized_message`, via ctypes on the handle rclpy
+created) so the node can tell publishers apart; it is an ordinary rclpy Waitable, executed
+by the node's executor like any subscription.
+"""
+import ctypes
+import ctypes.util
+
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from rclpy.waitable import NumberOfEntities, Waitable
+
+__all__ = ["COMMAND_QOS", "STATE_QOS", "CLOCK_QOS", "DIAGNOSTICS_QOS", "MARKER_QOS",
+           "declare_parameter_table", "GidSubscription", "gid_hex"]
+
+# Commands and states: the rclcpp SystemDefaultsQoS that ros2_control's forward_command_controller,
+# joint_trajectory_controller and joint_state_broadcaster use (reliable, keep last 10, volatile).
+COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                         reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+STATE_QOS = COMMAND_QOS
+# /clock: reliable keep-last 1 is offered; it matches rclcpp::ClockQoS / rclpy TimeSource
+# subscribers (best effort, depth 1) and reliable ones, and never queues stale times.
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+DIAGNOSTICS_QOS = COMMAND_QOS  # diagnostic_updater / aggregator: reliable, volatile
+MARKER_QOS = COMMAND_QOS        # RViz MarkerArray display default: reliable, volatile
+
+
+def declare_parameter_table(node, table: dict) -> dict:
+    """Declare every (name -> (default, description)) read-only; return name -> value."""
+    values = {}
+    for name, (default, description) in table.items():
+        desc = ParameterDescriptor(description=description, read_only=True)
+        values[name] = node.declare_parameter(name, default, desc).value
+    return values
+
+
+def gid_hex(gid: bytes) -> str:
+    return gid.hex() if gid else "none"
+
+
+# --- rcl through ctypes -------------------------------------------------------------------
+class _Allocator(ctypes.Structure):
+    _fields_ = [("allocate", ctypes.c_void_p), ("deallocate", ctypes.c_void_p),
+                ("reallocate", ctypes.c_void_p), ("zero_allocate", ctypes.c_void_p),
+                ("state", ctypes.c_void_p)]
+
+
+class _Uint8Array(ctypes.Structure):  # rcutils_uint8_array_t == rmw_serialized_message_t
+    _fields_ = [("buffer", ctypes.POINTER(ctypes.c_uint8)), ("buffer_length", ctypes.c_size_t),
+                ("buffer_capacity", ctypes.c_size_t), ("allocator", _Allocator)]
+
+
+class _Gid(ctypes.Structure):  # rmw_gid_t, RMW_GID_STORAGE_SIZE = 16 (rmw/types.h, Jazzy)
+    _fields_ = [("implementation_identifier", ctypes.c_char_p), ("data", ctypes.c_uint8 * 16)]
+
+
+class _MessageInfo(ctypes.Structure):  # rmw_message_info_t (+ slack against layout growth)
+    _fields_ = [("source_timestamp", ctypes.c_int64), ("received_timestamp", ctypes.c_int64),
+                ("publication_sequence_number", ctypes.c_uint64),
+                ("reception_sequence_number", ctypes.c_uint64), ("publisher_gid", _Gid),
+                ("from_intra_process", ctypes.c_bool), ("_slack", ctypes.c_uint8 * 64)]
+
+
+_LIBS = {}
+
+
+def _loaded_library(name: str):
+    """The copy of `name` rclpy already loaded (found in /proc/self/maps), else by soname."""
+    if name not in _LIBS:
+        path = None
+        try:
+            with open("/proc/self/maps") as maps:
+                for line in maps:
+                    p = line.rsplit(None, 1)[-1]
+                    if p.endswith("/" + name) or ("/" + name + ".") in p:
+                        path = p
+                        break
+        except OSError:
+            pass
+        _LIBS[name] = ctypes.CDLL(path or ctypes.util.find_library(name[3:-3]) or name)
+    return _LIBS[name]
+
+
+def _rcl_api():
+    rcl, rcutils = _loaded_library("librcl.so"), _loaded_library("librcutils.so")
+    rcutils.rcutils_get_default_allocator.restype = _Allocator
+    rcutils.rcutils_uint8_array_init.argtypes = [ctypes.POINTER(_Uint8Array), ctypes.c_size_t,
+                                                 ctypes.POINTER(_Allocator)]
+    rcutils.rcutils_uint8_array_init.restype = ctypes.c_int
+    rcutils.rcutils_uint8_array_fini.argtypes = [ctypes.POINTER(_Uint8Array)]
+    rcl.rcl_take_serialized_message.argtypes = [ctypes.c_void_p, ctypes.POINTER(_Uint8Array),
+                                                ctypes.POINTER(_MessageInfo), ctypes.c_void_p]
+    rcl.rcl_take_serialized_message.restype = ctypes.c_int32
+    return rcl, rcutils
+
+
+class GidSubscription(Waitable):
+    """Subscription whose callback gets (msg, publisher_gid: bytes, source_timestamp_ns)."""
+
+    _RCL_RET_OK = 0
+
+    def __init__(self, node, msg_type, topic: str, qos: QoSProfile, callback, callback_group=None):
+        super().__init__(callback_group or node.default_callback_group)
+        if msg_type.__class__._TYPE_SUPPORT is None:
+            msg_type.__class__.__import_type_support__()
+        with node.handle:
+            self._handle = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
+        self.topic_name = self._handle.get_topic_name()
+        self._msg_type = msg_type
+        self._callback = callback
+        self._rcl, self._rcutils = _rcl_api()
+        self._buffer = _Uint8Array()
+        allocator = self._rcutils.rcutils_get_default_allocator()
+        if self._rcutils.rcutils_uint8_array_init(ctypes.byref(self._buffer), 4096,
+                                                  ctypes.byref(allocator)) != 0:
+            raise MemoryError("cannot allocate the serialized-message buffer")
+        node.add_waitable(self)
+        self._node = node
+
+    def __enter__(self):
+        self._handle.__enter__()
+
+    def __exit__(self, t, v, tb):
+        self._handle.__exit__(t, v, tb)
+
+    def get_num_entities(self):
+        return NumberOfEntities(1, 0, 0, 0, 0, 0)
+
+    def add_to_wait_set(self, wait_set):
+        wait_set.add_subscription(self._handle)
+
+    def is_ready(self, wait_set):
+        return self._handle.pointer in wait_set.get_ready_entities("subscription")
+
+    def take_data(self):
+        taken = []
+        while True:
+            info = _MessageInfo()
+            with self._handle:
+                ret = self._rcl.rcl_take_serialized_message(
+                    self._handle.pointer, ctypes.byref(self._buffer), ctypes.byref(info), None)
+            if ret != self._RCL_RET_OK:
+                return taken
+            raw = ctypes.string_at(self._buffer.buffer, self._buffer.buffer_length)
+            taken.append((raw, bytes(info.publisher_gid.data), int(info.source_timestamp)))
+
+    async def execute(self, taken_data):
+        for raw, gid, stamp_ns in taken_data:
+            self._callback(deserialize_message(raw, self._msg_type), gid, stamp_ns)
+
+    def destroy(self):
+        if self._handle is not None:
+            self._node.remove_waitable(self)
+            self._handle.destroy_when_not_in_use()  # buffer kept: an executor may still hold it
+            self._handle = None

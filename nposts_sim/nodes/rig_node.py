@@ -1,0 +1,461 @@
+"""rig_node: the virtual 12-post rig as a ROS 2 node (thin shell around rig.RigSession).
+
+Inputs (one adapter each in msg_adapters): forward commands (Float64MultiArray), joint
+trajectories, by-name setpoints (JointState). Outputs: post and road-arm JointStates and
+/clock once per sample, /diagnostics at 1 Hz, markers at about 20 Hz. Services ~/reset,
+~/pause, ~/step. See docs/ros-interface.md for the table of topics, QoS and units.
+"""
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from diagnostic_msgs.msg import DiagnosticArray
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool, Trigger
+from trajectory_msgs.msg import JointTrajectory
+from visualization_msgs.msg import MarkerArray
+
+from msg_adapters import AdapterError
+from msg_adapters.diagnostics import ERROR, OK, STALE, WARN, diagnostic_array, status_msg
+from msg_adapters.joint_state import joint_state_msg, setpoints_from_msg
+from msg_adapters.joint_trajectory import Trajectory, sample_trajectory, trajectory_from_msg
+from msg_adapters.markers import marker_array
+from msg_adapters.post_commands import post_z_from_msg
+from msg_adapters.stamps import clock_msg, time_s
+
+from ._common import (CLOCK_QOS, COMMAND_QOS, DIAGNOSTICS_QOS, MARKER_QOS, STATE_QOS,
+                      GidSubscription, declare_parameter_table, gid_hex)
+
+MODES = ("realtime", "fast", "lockstep")
+
+# name -> (default, description); the one place parameters are declared (config/rig_node.yaml).
+PARAMETERS = {
+    "scene": ("", "rig scene: name, path or '' for the default rig scene"),
+    "mode": ("realtime", "realtime (wall clock) | fast (as fast as the solver) | lockstep (one sample per command)"),
+    "publish_rate_hz": (205.0, "samples (and state publications) per simulated second"),
+    "command_timeout_s": (0.5, "watchdog and control-authority timeout (wall clock, s)"),
+    "envelope_policy": ("clamp", "commands outside the post envelope: clamp | reject"),
+    "watchdog_action": ("hold", "on command timeout (realtime): hold | neutral"),
+    "max_command_age_s": (0.5, "stamped commands older than this (simulation time, s) are rejected"),
+    "marker_rate_hz": (20.0, "vehicle/markers publication rate (wall clock)"),
+    "diagnostics_rate_hz": (1.0, "/diagnostics publication rate (wall clock)"),
+    "frame_id": ("world", "fixed frame of the markers (REP-103, z up)"),
+    "post_commands_topic": ("rig/post_commands", "Float64MultiArray input"),
+    "post_trajectory_topic": ("rig/post_trajectory", "JointTrajectory input"),
+    "post_setpoints_topic": ("rig/post_setpoints", "JointState setpoint input"),
+    "post_states_topic": ("rig/post_states", "JointState output, posts"),
+    "road_arm_states_topic": ("vehicle/road_arm_states", "JointState output, road arms"),
+    "markers_topic": ("vehicle/markers", "MarkerArray output"),
+    "clock_topic": ("/clock", "rosgraph_msgs/Clock output, once per sample"),
+    "diagnostics_topic": ("/diagnostics", "DiagnosticArray output"),
+}
+
+REJECT_REASONS = ("non_finite", "wrong_length", "unknown_joint", "duplicate_joint", "bad_time",
+                  "stale_stamp", "envelope", "authority", "faulted")
+
+
+def _solver_errors() -> tuple:
+    """SolverInstability and every project error class the solver may raise."""
+    import nposts_sim.core as core
+    errors = [core.SolverInstability, getattr(core, "CoreError", core.SolverInstability)]
+    for module in ("nposts_sim", "nposts_sim.errors", "nposts_sim.core.errors"):
+        try:
+            mod = __import__(module, fromlist=["NpostsError"])
+        except ImportError:
+            continue
+        if isinstance(getattr(mod, "NpostsError", None), type):
+            errors.append(mod.NpostsError)
+    return tuple(dict.fromkeys(errors))
+
+
+class Authority:
+    """The first publisher (gid) holds the posts until it is silent for `timeout_s`."""
+
+    def __init__(self, timeout_s: float):
+        self.timeout_s = timeout_s
+        self.holder = b""
+        self.last_s = -math.inf
+
+    def may_command(self, gid: bytes, now_s: float) -> bool:
+        return not self.holder or gid == self.holder or now_s - self.last_s > self.timeout_s
+
+    def took(self, gid: bytes, now_s: float) -> None:
+        self.holder, self.last_s = gid, now_s
+
+
+class Setpoint:
+    """What the posts are asked to do: a held target or a trajectory being played."""
+
+    def __init__(self, n: int):
+        self.target = np.zeros(n)
+        self.trajectory = None   # Trajectory | None
+        self.traj_start_q = np.zeros(n)
+        self.traj_start_v = np.zeros(n)
+        self.source = "none"
+
+    def hold(self, z, source: str) -> None:
+        self.target = np.array(z, dtype=float)
+        self.trajectory = None
+        self.source = source
+
+    def play(self, traj: Trajectory, q, v, source: str) -> None:
+        self.trajectory = traj
+        self.traj_start_q, self.traj_start_v = np.array(q, dtype=float), np.array(v, dtype=float)
+        self.source = source
+
+    def at(self, t: float) -> np.ndarray:
+        if self.trajectory is None:
+            return self.target
+        q, _ = sample_trajectory(self.trajectory, t, self.traj_start_q, self.traj_start_v)
+        if t >= self.trajectory.end_s:  # finished: hold the last point
+            self.hold(q, self.source)
+        return q
+
+    def active_trajectory(self, t: float) -> bool:
+        return self.trajectory is not None and t < self.trajectory.end_s
+
+
+def make_shaper(envelope, sample_period: float, n: int):
+    """The project's CommandShaper (rig/envelope.py) for this envelope and sample period."""
+    from nposts_sim.rig.envelope import CommandShaper, Envelope
+    return CommandShaper(Envelope(envelope.stroke_m, envelope.speed_mps, envelope.accel_mps2),
+                         sample_period, n)
+
+
+class RigNode(Node):
+    def __init__(self, session=None, **kwargs):
+        super().__init__("rig_node", **kwargs)
+        p = self.params = declare_parameter_table(self, PARAMETERS)
+        if p["mode"] not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {p['mode']!r}")
+        if p["envelope_policy"] not in ("clamp", "reject"):
+            raise ValueError(f"envelope_policy must be clamp or reject, got {p['envelope_policy']!r}")
+        if p["watchdog_action"] not in ("hold", "neutral"):
+            raise ValueError(f"watchdog_action must be hold or neutral, got {p['watchdog_action']!r}")
+        if not p["publish_rate_hz"] > 0.0 or not p["command_timeout_s"] > 0.0:
+            raise ValueError("publish_rate_hz and command_timeout_s must be > 0")
+        self.mode = p["mode"]
+        if session is None:
+            from nposts_sim.rig.session import RigSession
+            session = RigSession(scene=p["scene"] or None, sample_rate_hz=p["publish_rate_hz"])
+        self.session = session
+        self.faults_caught = _solver_errors()
+        self.post_names = list(session.post_names)
+        self.arm_names = list(session.arm_names)
+        n = len(self.post_names)
+        env = session.envelope
+        self.stroke, self.speed, self.accel = env.stroke_m, env.speed_mps, env.accel_mps2
+        self.shaper = make_shaper(env, session.sample_period, n)
+        self.setpoint = Setpoint(n)
+        self.authority = Authority(p["command_timeout_s"])
+        self.rejected = dict.fromkeys(REJECT_REASONS, 0)
+        self.clamped = 0
+        self.faults = 0
+        self.fault = ""
+        self.paused = False
+        self.watchdog_tripped = False
+        self.last_command_wall = None
+        self.samples = 0
+        self.overruns = 0
+        self.last_sample = None
+        self._anchor_wall = time.monotonic()
+        self._anchor_samples = 0
+        self._diag_wall = time.monotonic()
+        self._diag_t = session.t
+        self._diag_samples = 0
+
+        self.pub_clock = self.create_publisher(Clock, p["clock_topic"], CLOCK_QOS)
+        self.pub_posts = self.create_publisher(JointState, p["post_states_topic"], STATE_QOS)
+        self.pub_arms = self.create_publisher(JointState, p["road_arm_states_topic"], STATE_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, p["diagnostics_topic"], DIAGNOSTICS_QOS)
+        self.pub_markers = self.create_publisher(MarkerArray, p["markers_topic"], MARKER_QOS)
+        self.subs = [
+            GidSubscription(self, Float64MultiArray, p["post_commands_topic"], COMMAND_QOS, self._on_commands),
+            GidSubscription(self, JointTrajectory, p["post_trajectory_topic"], COMMAND_QOS, self._on_trajectory),
+            GidSubscription(self, JointState, p["post_setpoints_topic"], COMMAND_QOS, self._on_setpoints),
+        ]
+        self.create_service(Trigger, "~/reset", self._srv_reset)
+        self.create_service(SetBool, "~/pause", self._srv_pause)
+        self.create_service(Trigger, "~/step", self._srv_step)
+        if self.mode == "realtime":
+            self.create_timer(session.sample_period, self._tick_realtime)
+        elif self.mode == "fast":
+            self.create_timer(0.0, self._tick_fast)
+        self.create_timer(1.0 / p["diagnostics_rate_hz"], self._publish_diagnostics)
+        self.create_timer(1.0 / p["marker_rate_hz"], self._publish_markers)
+        self.get_logger().info(
+            f"rig_node ready: mode={self.mode}, {p['publish_rate_hz']} samples/s, "
+            f"envelope +-{self.stroke} m, {self.speed} m/s, {self.accel} m/s^2 ({p['envelope_policy']})")
+
+    # --- time loop ------------------------------------------------------------------------
+    def _advance(self) -> bool:
+        """One sample: setpoint -> shaper -> solver -> publish. False when faulted."""
+        if self.fault:
+            return False
+        s = self.session
+        t_next = s.t + s.sample_period
+        target = np.clip(self.setpoint.at(t_next), -self.stroke, self.stroke)
+        z = self.shaper.step(target).copy()  # the shaper reuses its buffer
+        try:
+            sample = s.advance(z, 1)
+        except self.faults_caught as exc:
+            self.fault = f"{type(exc).__name__}: {exc}"
+            self.faults += 1
+            self.get_logger().error(f"solver fault at t={s.t:.4f} s, state publication stopped "
+                                    f"until ~/reset: {self.fault}")
+            self._publish_diagnostics()
+            return False
+        self.samples += 1
+        self.last_sample = sample
+        self.pub_clock.publish(clock_msg(sample.t))
+        self.pub_posts.publish(joint_state_msg(sample.t, self.post_names, sample.post_z,
+                                               sample.post_v, sample.post_force))
+        self.pub_arms.publish(joint_state_msg(sample.t, self.arm_names, sample.arm_angle,
+                                              sample.arm_rate, sample.arm_torque))
+        return True
+
+    def _check_watchdog(self) -> None:
+        if self.last_command_wall is None or self.watchdog_tripped:
+            return
+        if self.setpoint.active_trajectory(self.session.t + self.session.sample_period):
+            return
+        if time.monotonic() - self.last_command_wall > self.params["command_timeout_s"]:
+            self.watchdog_tripped = True
+            action = self.params["watchdog_action"]
+            hold_at = self.shaper.z.copy() if action == "hold" else np.zeros(len(self.post_names))
+            self.setpoint.hold(hold_at, f"watchdog ({action})")
+            self.get_logger().warn(f"no command for {self.params['command_timeout_s']} s: posts {action}")
+
+    def _reanchor(self) -> None:
+        self._anchor_wall, self._anchor_samples = time.monotonic(), 0
+
+    def _tick_realtime(self) -> None:
+        self._check_watchdog()
+        if self.paused or self.fault:
+            self._reanchor()
+            return
+        due = int((time.monotonic() - self._anchor_wall) / self.session.sample_period) - self._anchor_samples
+        max_catch_up = max(1, int(0.1 / self.session.sample_period))
+        if due > max_catch_up:  # fell behind by more than 0.1 s: count it and restart pacing
+            self.overruns += 1
+            self._reanchor()
+            due = 1
+        for _ in range(due):
+            if not self._advance():
+                break
+            self._anchor_samples += 1
+
+    def _tick_fast(self) -> None:
+        if self.paused or self.fault:
+            time.sleep(0.002)
+            return
+        stop = time.monotonic() + 0.02  # return to the executor every 20 ms of work
+        while time.monotonic() < stop and self.context.ok() and self._advance():
+            pass
+
+    # --- commands -------------------------------------------------------------------------
+    def _reject(self, reason: str, topic: str, detail: str) -> None:
+        self.rejected[reason] = self.rejected.get(reason, 0) + 1
+        self.get_logger().warn(f"rejected command on {topic} ({reason}): {detail}",
+                               throttle_duration_sec=1.0)
+
+    def _admit(self, gid: bytes, topic: str) -> bool:
+        if self.fault:
+            self._reject("faulted", topic, "solver fault, call ~/reset")
+            return False
+        if not self.authority.may_command(gid, time.monotonic()):
+            self._reject("authority", topic, f"posts held by publisher {gid_hex(self.authority.holder)}, "
+                                             f"not {gid_hex(gid)}")
+            return False
+        return True
+
+    def _envelope(self, z: np.ndarray, topic: str):
+        """z within the stroke, clamped or None (rejected) per envelope_policy."""
+        if np.all(np.abs(z) <= self.stroke):
+            return z
+        if self.params["envelope_policy"] == "reject":
+            self._reject("envelope", topic, f"|z| = {np.max(np.abs(z)):.4f} m beyond stroke {self.stroke} m")
+            return None
+        self.clamped += 1
+        return np.clip(z, -self.stroke, self.stroke)
+
+    def _accepted(self, gid: bytes) -> None:
+        self.authority.took(gid, time.monotonic())
+        self.last_command_wall = time.monotonic()
+        if self.watchdog_tripped:
+            self.watchdog_tripped = False
+            self.get_logger().info("commands resumed")
+        if self.mode == "lockstep" and not self.paused:
+            self._advance()
+
+    def _on_commands(self, msg, gid: bytes, _stamp_ns: int) -> None:
+        topic = self.params["post_commands_topic"]
+        if not self._admit(gid, topic):
+            return
+        try:
+            z = post_z_from_msg(msg, len(self.post_names))
+        except AdapterError as exc:
+            return self._reject(exc.reason, topic, str(exc))
+        z = self._envelope(z, topic)
+        if z is None:
+            return
+        self.setpoint.hold(z, topic)
+        self._accepted(gid)
+
+    def _on_setpoints(self, msg, gid: bytes, _stamp_ns: int) -> None:
+        topic = self.params["post_setpoints_topic"]
+        if not self._admit(gid, topic):
+            return
+        try:
+            idx, pos = setpoints_from_msg(msg, self.post_names)
+        except AdapterError as exc:
+            return self._reject(exc.reason, topic, str(exc))
+        stamp = time_s(msg.header.stamp)
+        if stamp != 0.0 and stamp < self.session.t - self.params["max_command_age_s"]:
+            return self._reject("stale_stamp", topic, f"stamp {stamp:.3f} s, now {self.session.t:.3f} s")
+        pos = self._envelope(pos, topic)
+        if pos is None:
+            return
+        z = self.setpoint.at(self.session.t).copy()
+        z[idx] = pos
+        self.setpoint.hold(z, topic)
+        self._accepted(gid)
+
+    def _on_trajectory(self, msg, gid: bytes, _stamp_ns: int) -> None:
+        topic = self.params["post_trajectory_topic"]
+        if not self._admit(gid, topic):
+            return
+        now = self.session.t
+        try:
+            traj = trajectory_from_msg(msg, self.post_names, now)
+        except AdapterError as exc:
+            return self._reject(exc.reason, topic, str(exc))
+        if time_s(msg.header.stamp) != 0.0 and traj.end_s < now - self.params["max_command_age_s"]:
+            return self._reject("stale_stamp", topic, f"trajectory ended at {traj.end_s:.3f} s, now {now:.3f} s")
+        traj = self._trajectory_envelope(traj, topic)
+        if traj is None:
+            return
+        self.setpoint.play(traj, self.shaper.z.copy(), self.shaper.v.copy(), topic)
+        self._accepted(gid)
+
+    def _trajectory_envelope(self, traj: Trajectory, topic: str):
+        q = np.vstack([self.shaper.z.copy(), traj.positions])
+        seg_speed = np.abs(np.diff(q, axis=0)) / np.diff(np.concatenate([[0.0], traj.times]))[:, None] \
+            if traj.times[0] > 0.0 else np.abs(np.diff(traj.positions, axis=0)) / np.diff(traj.times)[:, None]
+        over = (np.any(np.abs(traj.positions) > self.stroke)
+                or (seg_speed.size and np.max(seg_speed) > self.speed)
+                or (traj.velocities is not None and np.any(np.abs(traj.velocities) > self.speed))
+                or (traj.accelerations is not None and np.any(np.abs(traj.accelerations) > self.accel)))
+        if not over:
+            return traj
+        if self.params["envelope_policy"] == "reject":
+            self._reject("envelope", topic, "trajectory leaves the post envelope (stroke, speed or accel)")
+            return None
+        self.clamped += 1  # positions clipped here; speed and accel are enforced by the shaper
+        clip = (lambda a, lim: None if a is None else np.clip(a, -lim, lim))
+        return traj._replace(positions=clip(traj.positions, self.stroke),
+                             velocities=clip(traj.velocities, self.speed),
+                             accelerations=clip(traj.accelerations, self.accel))
+
+    # --- services -------------------------------------------------------------------------
+    def _srv_reset(self, _req, res):
+        self.session.reset()
+        self.shaper.reset()
+        self.setpoint = Setpoint(len(self.post_names))
+        self.authority = Authority(self.params["command_timeout_s"])  # reset releases the posts
+        self.fault = ""
+        self.watchdog_tripped = False
+        self.last_command_wall = None
+        self.last_sample = None
+        self._reanchor()
+        self._diag_t = self.session.t
+        self.pub_clock.publish(clock_msg(self.session.t))
+        res.success, res.message = True, f"settled state, t = {self.session.t:.6f} s; /clock restarted"
+        return res
+
+    def _srv_pause(self, req, res):
+        self.paused = bool(req.data)
+        self._reanchor()
+        res.success, res.message = True, "paused" if self.paused else "running"
+        return res
+
+    def _srv_step(self, _req, res):
+        if not self.paused:
+            res.success, res.message = False, "not paused: call ~/pause true first"
+        elif not self._advance():
+            res.success, res.message = False, f"faulted: {self.fault}"
+        else:
+            res.success, res.message = True, f"t = {self.session.t:.6f} s"
+        return res
+
+    # --- diagnostics and markers ------------------------------------------------------------
+    def _publish_diagnostics(self) -> None:
+        now = time.monotonic()
+        wall = max(now - self._diag_wall, 1e-9)
+        rtf = (self.session.t - self._diag_t) / wall
+        advanced = self.samples - self._diag_samples
+        self._diag_wall, self._diag_t, self._diag_samples = now, self.session.t, self.samples
+        d = dict(self.session.diagnostics())
+        if self.fault:
+            level, message = ERROR, f"solver fault: {self.fault} (call ~/reset)"
+        elif self.watchdog_tripped:
+            level, message = WARN, f"watchdog: no command for {self.params['command_timeout_s']} s, " \
+                                   f"posts {self.params['watchdog_action']}"
+        elif self.paused:
+            level, message = OK, "paused"
+        elif advanced == 0:
+            level, message = STALE, "no sample in the last period" + \
+                (" (lockstep: waiting for commands)" if self.mode == "lockstep" else "")
+        elif self.mode == "realtime" and rtf < 0.9:
+            level, message = WARN, f"behind the wall clock: RTF {rtf:.2f}"
+        else:
+            level, message = OK, f"running ({self.mode})"
+        values = {"mode": self.mode, "rtf": rtf, "sim_time_s": self.session.t,
+                  "dt_s": d.get("dt_s", float("nan")), "energy_ratio": d.get("energy_ratio", float("nan")),
+                  "max_penetration_m": d.get("max_penetration_m", float("nan")),
+                  "samples": self.samples, "paused": self.paused,
+                  "command_source": self.setpoint.source, "command_holder": gid_hex(self.authority.holder),
+                  "watchdog": "tripped" if self.watchdog_tripped else "ok",
+                  "rejected_total": sum(self.rejected.values()), "clamped": self.clamped,
+                  "faults": self.faults, "fault": self.fault or "none", "overruns": self.overruns}
+        values.update({f"rejected_{k}": v for k, v in self.rejected.items()})
+        status = status_msg(f"{self.get_name()}: simulation", "nposts_sim", level, message, values)
+        self.pub_diag.publish(diagnostic_array(self.session.t, [status]))
+
+    def _publish_markers(self) -> None:
+        if self.fault or self.pub_markers.get_subscription_count() == 0:
+            return
+        self.pub_markers.publish(marker_array(self.session.body_poses(), self.session.t,
+                                              self.params["frame_id"]))
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = RigNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception:
+        if rclpy.ok():  # a real error; a publish racing SIGINT/SIGTERM shutdown is not one
+            raise
+    except ValueError as exc:
+        print(f"rig_node: {exc}", file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

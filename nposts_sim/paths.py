@@ -1,0 +1,77 @@
+"""Where the package's shipped data (``config/``) lives, and a checked YAML loader.
+
+``config_dir()`` resolves, in this order:
+
+1. ``$NPOSTS_CONFIG_DIR`` if set (explicit override, e.g. for tests);
+2. the repository's ``config/`` when running from a source checkout or an editable
+   install (``<repo>/nposts_sim/paths.py`` -> ``<repo>/config`` holding ``rig.yaml``);
+3. ``<prefix>/share/nposts_sim/config`` where ``<prefix>`` is derived from this file's
+   install location (``<prefix>/lib/pythonX.Y/site-packages/nposts_sim``) - this is
+   the colcon/ament layout, whose prefix is not ``sys.prefix``;
+4. ``<sys.prefix>/share/nposts_sim/config`` (plain ``pip install``).
+"""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+from nposts_sim.errors import InputError
+
+PACKAGE = "nposts_sim"
+_MARKER = "rig.yaml"
+
+
+def _candidates() -> list[Path]:
+    here = Path(__file__).resolve().parent          # .../nposts_sim
+    out = []
+    env = os.environ.get("NPOSTS_CONFIG_DIR")
+    if env:
+        out.append(Path(env))
+    out.append(here.parent / "config")               # source checkout / editable
+    if len(here.parents) >= 4:                       # <prefix>/lib/pythonX.Y/site-packages/nposts_sim
+        out.append(here.parents[3] / "share" / PACKAGE / "config")
+    out.append(Path(sys.prefix) / "share" / PACKAGE / "config")
+    return out
+
+
+def config_dir() -> Path:
+    """Directory holding ``rig.yaml``, ``matrix.yaml`` and ``scenes/``."""
+    cands = _candidates()
+    if os.environ.get("NPOSTS_CONFIG_DIR"):
+        return cands[0]
+    for c in cands:
+        if (c / _MARKER).is_file():
+            return c
+    # Nothing found: return the sys.prefix location so the error names a real path.
+    return cands[-1]
+
+
+def config_file(name: str) -> Path:
+    """Path of a shipped config file; InputError naming the searched places if absent."""
+    p = config_dir() / name
+    if not p.is_file():
+        tried = ", ".join(str(c / name) for c in _candidates())
+        raise InputError(f"config file {name!r} not found (looked in: {tried})")
+    return p
+
+
+def load_yaml(path) -> dict:
+    """Load a YAML mapping; InputError (file, line) on a missing file or bad syntax."""
+    import yaml
+
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise InputError(f"{path}:{where}: invalid YAML ({problem})") from None
+    if not isinstance(data, dict):
+        raise InputError(f"{path}: expected a YAML mapping at the top level, got {type(data).__name__}")
+    return data

@@ -1,0 +1,280 @@
+"""The post envelope (stroke, speed, acceleration): checking commands and shaping them.
+
+* :class:`Envelope` - the limits, from ``config/rig.yaml`` (``Envelope.from_config()``).
+* :meth:`Envelope.check` - which posts exceed which limit, when, and by how much.
+* :class:`CommandShaper` - stateful per-post limiter for a stream of targets at a fixed
+  sample period (used by the rig node). Per sample: targets clamped to the stroke; desired
+  velocity = target velocity (feed-forward, ``(target_k - target_{k-1})/dt``) plus a closing
+  velocity on the lag limited by an exact discrete braking-distance rule (so a post comes to
+  rest exactly on a fixed target, without overshoot); then limited by the speed limit, by
+  the braking distance to either end of the stroke, and to a velocity change of
+  ``accel*dt``. An in-envelope command (all 38 matrix runs) passes through unchanged.
+
+Braking rule (derivation). Work in units ``q = a dt`` (velocity) and ``h = a dt^2``
+(distance); the position update is ``z += v_new dt`` (symplectic Euler). From velocity
+``U`` (applied this sample) the least distance needed to stop is reached by braking
+``U-1, U-2, ...`` to 0; with this sample's step included it is
+``f(U) = (m+1) U - m (m+1)/2`` for ``U`` in ``(m, m+1]``: continuous, increasing,
+``f(m) = m(m+1)/2``. The largest admissible velocity for a remaining distance ``D`` is its
+inverse, ``U_b(D) = D/(m+1) + m/2`` with ``m = floor((sqrt(8 D + 1) - 1)/2)``; for ``D < 1``
+this is ``U = D`` (land exactly). If ``U_prev`` was admissible, ``U_prev - 1`` is admissible
+after the step, so the acceleration clip never forces an overshoot of a fixed target. The
+same rule applied to the distances to the stroke ends keeps the window
+``[-U_b(S+z), U_b(S-z)]`` intersecting the acceleration window ``[v-a dt, v+a dt]`` at
+every sample, so position, speed and acceleration limits hold together and the final
+stroke clamp is only a safety net against rounding. A moving target may be overshot
+(physically unavoidable when it stops faster than ``accel`` allows).
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from nposts_sim.errors import EnvelopeError, InputError
+
+POST_NAMES = ("L1", "L2", "L3", "L4", "L5", "L6", "R1", "R2", "R3", "R4", "R5", "R6")
+QUANTITIES = ("stroke", "speed", "accel")
+_UNITS = {"stroke": "m", "speed": "m/s", "accel": "m/s^2"}
+
+
+class Violation(NamedTuple):
+    post: str               # 'L1'..'R6'
+    post_index: int
+    quantity: str           # 'stroke' | 'speed' | 'accel'
+    limit: float            # SI
+    n_samples: int          # samples beyond the limit
+    first_index: int
+    first_t: float          # s (sample index * period if no time given)
+    worst_index: int
+    worst_t: float
+    worst_value: float      # signed value at the worst sample (SI)
+    excess: float           # |worst_value| - limit (SI)
+
+    def describe(self) -> str:
+        u = _UNITS[self.quantity]
+        return (f"post {self.post}: {self.quantity} {self.worst_value:+.4g} {u} at t={self.worst_t:.4f} s "
+                f"exceeds the limit {self.limit:.4g} {u} by {self.excess:.3g} {u} "
+                f"({self.n_samples} samples, first at t={self.first_t:.4f} s)")
+
+
+class EnvelopeReport(NamedTuple):
+    ok: bool
+    violations: tuple       # of Violation
+    peak: dict              # quantity -> (12,) max |value| per post
+    limits: dict            # quantity -> limit
+
+    def summary(self) -> str:
+        if self.ok:
+            pk = ", ".join(f"{q} {self.peak[q].max():.4g}/{self.limits[q]:.4g} {_UNITS[q]}" for q in QUANTITIES)
+            return f"within the envelope (peak/limit: {pk})"
+        return "; ".join(v.describe() for v in self.violations)
+
+    def raise_if_violated(self, what: str = "post command") -> None:
+        if not self.ok:
+            raise EnvelopeError(f"{what} exceeds the rig envelope: {self.summary()}")
+
+
+class Envelope(NamedTuple):
+    """Post limits: |z| <= stroke_m about mid-stroke, |zd| <= speed_mps, |zdd| <= accel_mps2."""
+    stroke_m: float
+    speed_mps: float
+    accel_mps2: float
+
+    @classmethod
+    def from_config(cls, path=None) -> "Envelope":
+        """From the ``envelope`` section of ``config/rig.yaml`` (or ``path``)."""
+        from nposts_sim.rig.excitations import rig_config
+
+        c = rig_config(path)
+        return cls(c.stroke_m, c.speed_mps, c.accel_mps2)
+
+    def check(self, z, zd, zdd, t=None, sample_period=None, rtol=1e-9) -> EnvelopeReport:
+        """Check ``(n, 12)`` displacement/velocity/acceleration arrays against the limits.
+
+        ``t`` (n,) gives the times for the report (else ``index * sample_period``, else the
+        index). A sample violates a limit when ``|x| > limit * (1 + rtol)``; the default
+        ``rtol = 1e-9`` only forgives floating-point rounding of a command that sits exactly
+        on a limit.
+        """
+        arrs = {}
+        for q, a in zip(QUANTITIES, (z, zd, zdd)):
+            a = np.asarray(a, dtype=float)
+            if a.ndim == 1:
+                a = a[None, :]
+            if a.ndim != 2 or a.shape[1] != len(POST_NAMES):
+                raise InputError(f"envelope check: {q} array must have shape (n, 12), got {a.shape}")
+            arrs[q] = a
+        n = arrs["stroke"].shape[0]
+        if any(a.shape[0] != n for a in arrs.values()):
+            raise InputError("envelope check: z, zd and zdd must have the same number of rows")
+        if t is not None:
+            tt = np.asarray(t, dtype=float).reshape(-1)
+            if tt.shape[0] != n:
+                raise InputError(f"envelope check: t has {tt.shape[0]} samples, z has {n}")
+        else:
+            tt = np.arange(n) * (sample_period if sample_period is not None else 1.0)
+        limits = dict(zip(QUANTITIES, (self.stroke_m, self.speed_mps, self.accel_mps2)))
+        viol, peak = [], {}
+        for q in QUANTITIES:
+            a = arrs[q]
+            mag = np.abs(a)
+            if not np.all(np.isfinite(a)):
+                bad = np.argwhere(~np.isfinite(a))[0]
+                raise InputError(f"envelope check: {q} of post {POST_NAMES[bad[1]]} is not finite "
+                                 f"at sample {bad[0]}")
+            peak[q] = mag.max(axis=0) if n else np.zeros(len(POST_NAMES))
+            over = mag > limits[q] * (1.0 + rtol)
+            for j in np.nonzero(over.any(axis=0))[0]:
+                idx = np.nonzero(over[:, j])[0]
+                w = int(np.argmax(mag[:, j]))
+                viol.append(Violation(POST_NAMES[j], int(j), q, limits[q], int(idx.size), int(idx[0]),
+                                      float(tt[idx[0]]), w, float(tt[w]), float(a[w, j]),
+                                      float(mag[w, j] - limits[q])))
+        return EnvelopeReport(not viol, tuple(viol), peak, limits)
+
+
+def load_envelope(path=None) -> Envelope:
+    return Envelope.from_config(path)
+
+
+class CommandShaper:
+    """Per-post second-order limiter for a stream of target positions (period ``dt``).
+
+    ``step(target)`` advances one sample and returns the shaped positions ``(n,)`` - the
+    shaper's own buffer, overwritten on the next call (copy it to keep it). After a step,
+    ``z``, ``v`` (m/s) and ``a`` (m/s^2, the velocity change of that sample / dt) hold the
+    state. Guarantees (up to floating-point rounding): ``|z| <= stroke``, ``|v| <= speed``,
+    ``|a| <= accel``; a fixed target inside the stroke is reached exactly in finite time,
+    without overshoot, from any admissible state (e.g. rest). Counters:
+    ``limited_count[i]`` - samples in which post i did not reach its (raw) target;
+    ``clamped_count[i]`` - samples whose target was outside the stroke.
+    All per-sample work uses preallocated buffers (no allocation in ``step``).
+    """
+
+    _LAND_TOL = 1e-12   # m: a post within this of its target is put exactly on it (rounding)
+
+    def __init__(self, envelope: Envelope, dt: float, n: int = 12, z0=None, v0=None):
+        if not (dt > 0 and math.isfinite(dt)):
+            raise InputError(f"CommandShaper: dt must be a positive finite period (s), got {dt!r}")
+        self.envelope = Envelope(*envelope)
+        self.dt = float(dt)
+        self.n = int(n)
+        self._q = self.envelope.accel_mps2 * self.dt            # velocity quantum a dt
+        self._h = self.envelope.accel_mps2 * self.dt * self.dt  # distance unit a dt^2
+        self.z = np.zeros(self.n)
+        self.v = np.zeros(self.n)
+        self.a = np.zeros(self.n)
+        self.limited_count = np.zeros(self.n, dtype=np.int64)
+        self.clamped_count = np.zeros(self.n, dtype=np.int64)
+        self.steps = 0
+        self._tgt = np.empty(self.n)
+        self._tc = np.empty(self.n)
+        self._tc_prev = np.zeros(self.n)
+        self._e = np.empty(self.n)
+        self._d = np.empty(self.n)
+        self._m = np.empty(self.n)
+        self._u = np.empty(self.n)
+        self._vn = np.empty(self.n)
+        self._lo = np.empty(self.n)
+        self._hi = np.empty(self.n)
+        self._mask = np.empty(self.n, dtype=bool)
+        self.reset(z0, v0)
+
+    def reset(self, z0=None, v0=None) -> None:
+        """Set the state (default: at rest at mid-stroke) and zero the counters."""
+        self.z[:] = 0.0 if z0 is None else np.clip(np.asarray(z0, dtype=float), -self.envelope.stroke_m,
+                                                     self.envelope.stroke_m)
+        self.v[:] = 0.0 if v0 is None else np.clip(np.asarray(v0, dtype=float), -self.envelope.speed_mps,
+                                                     self.envelope.speed_mps)
+        self.a[:] = 0.0
+        self._tc_prev[:] = self.z               # first target's jump is treated as feed-forward
+        self.limited_count[:] = 0
+        self.clamped_count[:] = 0
+        self.steps = 0
+
+    def _brake(self, dist, out) -> np.ndarray:
+        """out <- largest admissible speed (m/s) for the distances ``dist`` (>= 0, m).
+
+        U_b(D) = D/(m+1) + m/2, m = floor((sqrt(8D+1)-1)/2), D = dist/(a dt^2), in units a dt.
+        """
+        d, m = self._d, self._m
+        np.divide(dist, self._h, out=d)
+        np.maximum(d, 0.0, out=d)
+        np.multiply(d, 8.0, out=m)
+        m += 1.0
+        np.sqrt(m, out=m)
+        m -= 1.0
+        m *= 0.5
+        np.floor(m, out=m)
+        np.add(m, 1.0, out=out)
+        np.divide(d, out, out=out)
+        m *= 0.5
+        out += m
+        out *= self._q
+        return out
+
+    def step(self, target) -> np.ndarray:
+        """Advance one sample towards ``target`` (n,) m; returns the shaped positions (n,)."""
+        S, V, q = self.envelope.stroke_m, self.envelope.speed_mps, self._q
+        tgt, tc, e, u, vn, lo, hi, mask = (self._tgt, self._tc, self._e, self._u, self._vn,
+                                           self._lo, self._hi, self._mask)
+        np.copyto(tgt, target)                  # raw target (for the 'limited' count)
+        np.clip(tgt, -S, S, out=tc)             # stroke clamp of the target
+        np.not_equal(tc, tgt, out=mask)
+        self.clamped_count += mask
+        # target velocity feed-forward vt = (tc_k - tc_{k-1})/dt and relative braking on the
+        # lag delta = tc_{k-1} - z_{k-1}:  v_des = vt + sign(delta) U_b(|delta|)
+        np.subtract(self._tc_prev, self.z, out=e)
+        np.abs(e, out=lo)
+        self._brake(lo, u)
+        np.copysign(u, e, out=u)
+        np.subtract(tc, self._tc_prev, out=vn)
+        vn /= self.dt
+        vn += u
+        # speed limit and stroke protection (braking distance to either end of the stroke)
+        np.subtract(S, self.z, out=lo)
+        self._brake(lo, hi)
+        np.minimum(hi, V, out=hi)               # hi: max admissible upward velocity
+        np.add(S, self.z, out=e)
+        self._brake(e, lo)
+        np.minimum(lo, V, out=lo)
+        np.negative(lo, out=lo)                 # lo: max admissible downward velocity (negative)
+        # acceleration window |v_new - v| <= a dt (always intersects [lo, hi], see module doc)
+        np.subtract(self.v, q, out=u)
+        np.maximum(lo, u, out=lo)
+        np.add(self.v, q, out=u)
+        np.minimum(hi, u, out=hi)
+        np.maximum(vn, lo, out=vn)
+        np.minimum(vn, hi, out=vn)
+        np.subtract(vn, self.v, out=self.a)     # a = (v_new - v_old)/dt
+        self.a /= self.dt
+        self.v[:] = vn
+        np.multiply(vn, self.dt, out=u)
+        self.z += u                             # z += v_new dt
+        np.subtract(tc, self.z, out=e)          # land exactly when within rounding of the target
+        np.abs(e, out=e)
+        np.less_equal(e, self._LAND_TOL, out=mask)
+        np.copyto(self.z, tc, where=mask)
+        np.clip(self.z, -S, S, out=self.z)      # safety net; inactive in exact arithmetic
+        self._tc_prev[:] = tc
+        np.not_equal(self.z, tgt, out=mask)
+        self.limited_count += mask
+        self.steps += 1
+        return self.z
+
+    def shape(self, targets):
+        """Run a whole ``(n_samples, n)`` target array; returns new arrays ``(z, zd, zdd)``."""
+        targets = np.asarray(targets, dtype=float)
+        if targets.ndim != 2 or targets.shape[1] != self.n:
+            raise InputError(f"CommandShaper.shape: targets must have shape (n_samples, {self.n}), "
+                             f"got {targets.shape}")
+        z = np.empty_like(targets)
+        zd = np.empty_like(targets)
+        zdd = np.empty_like(targets)
+        for k in range(targets.shape[0]):
+            z[k] = self.step(targets[k])
+            zd[k] = self.v
+            zdd[k] = self.a
+        return z, zd, zdd

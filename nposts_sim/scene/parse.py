@@ -1,0 +1,288 @@
+"""Scene dict -> validated, normalised spec (plain dicts of numpy values).
+
+Everything geometric is given in world coordinates at the initial configuration; the builder
+turns it into body-local data. Every problem raises SceneError(key path, problem).
+"""
+import numpy as np
+
+from .checks import Reader
+from .errors import SceneError
+
+JOINT_TYPES = ("spherical", "revolute", "cylindrical", "prismatic", "fixed")
+ELEMENT_TYPES = ("truss", "rotational_spring")
+MOTION_TYPES = ("fixed", "harmonic", "ramp", "table", "external")
+EFFECTS = ("gravity", "joints", "trusses", "rotational_springs", "damping", "friction", "stops",
+           "contact", "contact_friction")
+
+
+def _rotation(r, key):
+    if not r.has(key):
+        r.raw(key, None)
+        return np.eye(3)
+    v = r.raw(key)
+    if isinstance(v, dict):
+        m = r.mapping(key)
+        axis = m.array("axis", (3,), unit=True)
+        ang = m.number("angle")
+        m.done()
+        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        return np.eye(3) + np.sin(ang) * k + (1 - np.cos(ang)) * k @ k
+    R = r.array(key, (3, 3))
+    if np.max(np.abs(R.T @ R - np.eye(3))) > 1e-6 or np.linalg.det(R) < 0:
+        r.fail(key, "not a proper rotation matrix (R^T R = I, det R = +1, to 1e-6)")
+    return R
+
+
+def _inertia(r, key):
+    v = r.raw(key)
+    a = np.array(v, dtype=float) if not isinstance(v, dict) else None
+    if a is None or a.shape not in ((3,), (3, 3)):
+        r.fail(key, "expected [Ixx, Iyy, Izz] (principal) or a 3x3 matrix")
+    I = np.diag(a) if a.shape == (3,) else a
+    if not np.all(np.isfinite(I)):
+        r.fail(key, "contains a non-finite value")
+    if np.max(np.abs(I - I.T)) > 1e-9 * max(1.0, np.max(np.abs(I))):
+        r.fail(key, "inertia tensor is not symmetric")
+    ev = np.linalg.eigvalsh(I)
+    if ev[0] <= 0:
+        r.fail(key, f"inertia tensor is not positive definite (eigenvalues {ev.round(6).tolist()})")
+    p = np.sort(ev)
+    if p[0] + p[1] < p[2] * (1 - 1e-9):
+        r.fail(key, "principal moments violate the triangle inequality (not a physical body)")
+    return I
+
+
+def _table(r, key, xname, yname, *, nonneg_x=False, monotone_y=False):
+    t = r.mapping(key)
+    x = t.array(xname, min_len=2)
+    y = t.array(yname, min_len=2)
+    scale = t.number("scale", 1.0, positive=True)
+    t.done()
+    if x.shape != y.shape:
+        t.fail(yname, f"has {len(y)} values but {xname} has {len(x)}")
+    if np.any(np.diff(x) <= 0):
+        i = int(np.argmax(np.diff(x) <= 0))
+        t.fail(xname, f"must be strictly increasing (entry {i + 1} = {x[i + 1]:g} after {x[i]:g})")
+    if nonneg_x and x[0] != 0.0:
+        t.fail(xname, "must start at 0 (the table is mirrored as an odd function)")
+    if monotone_y and (y[0] != 0.0 or np.any(np.diff(y) < 0)):
+        t.fail(yname, "must start at 0 and be non-decreasing (a damping curve dissipates)")
+    return x, y * scale
+
+
+def _body(r, i):
+    b = {"name": r.string("name")}
+    b["fixed"] = r.boolean("fixed", False)
+    b["kind"] = r.string("kind", "rigid", choices=("rigid", "point"))
+    b["position"] = r.array("position", (3,), default=[0.0, 0.0, 0.0])
+    b["rotation"] = _rotation(r, "rotation")
+    b["velocity"] = r.array("velocity", (3,), default=[0.0, 0.0, 0.0])
+    b["angular_velocity"] = r.array("angular_velocity", (3,), default=[0.0, 0.0, 0.0])
+    if b["fixed"]:
+        b["mass"] = r.number("mass", 1.0, positive=True)
+        b["inertia"] = _inertia(r, "inertia") if r.has("inertia") else np.eye(3)
+        r.raw("inertia", None)
+    else:
+        b["mass"] = r.number("mass", positive=True)
+        if b["kind"] == "rigid":
+            b["inertia"] = _inertia(r, "inertia")
+        else:
+            r.raw("inertia", None)
+            b["inertia"] = np.zeros((3, 3))
+    r.done()
+    return b
+
+
+def _joint(r, bodies):
+    j = {"name": r.string("name"), "type": r.string("type", choices=JOINT_TYPES)}
+    for k in ("body1", "body2"):
+        j[k] = _ref(r, k, bodies)
+    if j["body1"] == j["body2"]:
+        r.fail("body2", "a joint must connect two different bodies")
+    j["point"] = r.array("point", (3,))
+    j["axis"] = r.array("axis", (3,), default=[0.0, 0.0, 1.0], unit=True)
+    j["stiffness"] = r.number("stiffness", 1e8, positive=True)
+    j["damping"] = r.number("damping", None, nonneg=True) if r.has("damping") else None
+    r.raw("damping", None)
+    j["span"] = r.number("span", 0.2, positive=True)
+    r.done()
+    return j
+
+
+def _ref(r, key, names):
+    n = r.string(key)
+    if n not in names:
+        r.fail(key, f"unknown body {n!r} (bodies: {', '.join(names)})")
+    return n
+
+
+def _truss(r, e, bodies):
+    for k in ("body1", "body2"):
+        e[k] = _ref(r, k, bodies)
+    e["point1"] = r.array("point1", (3,))
+    e["point2"] = r.array("point2", (3,))
+    e["stiffness"] = r.number("stiffness", nonneg=True)
+    e["damping"] = r.number("damping", 0.0, nonneg=True)
+    e["length"] = r.number("length", None, nonneg=True) if r.has("length") else None
+    r.raw("length", None)
+    e["tension_only"] = r.boolean("tension_only", False)
+    return e
+
+
+def _rotational(r, e, bodies):
+    for k in ("body1", "body2"):
+        e[k] = _ref(r, k, bodies)
+    e["axis"] = r.array("axis", (3,), unit=True)
+    e["angle"] = r.number("angle", 0.0)
+    e["reference"] = r.array("reference", (3,), default=None)
+    if r.has("torque") and r.has("stiffness"):
+        r.fail("stiffness", "give either a torque table or a linear stiffness, not both")
+    if r.has("torque"):
+        e["torque"] = _table(r, "torque", "angle", "torque")
+    else:
+        k = r.number("stiffness", 0.0, nonneg=True)
+        th_free = r.number("free_angle", 0.0)
+        e["torque"] = (np.array([th_free - 1.0, th_free + 1.0]), np.array([k, -k]))
+    if isinstance(r.data.get("damping"), dict):
+        e["damping"] = _table(r, "damping", "rate", "moment", nonneg_x=True, monotone_y=True)
+    else:
+        c = r.number("damping", 0.0, nonneg=True)
+        e["damping"] = (np.array([0.0, 1.0]), np.array([0.0, c]))
+    e["damping_mode"] = r.string("damping_mode", "explicit", choices=("explicit", "implicit"))
+    f = r.mapping("friction", None)
+    if f is not None:
+        e["friction"] = {"moment": f.number("moment", positive=True),
+                         "stiffness": f.number("stiffness", positive=True),
+                         "slip_rate": f.number("slip_rate", 0.01, positive=True)}
+        f.done()
+    else:
+        e["friction"] = None
+    s = r.mapping("stops", None)
+    if s is not None:
+        e["stops"] = {"lower": s.number("lower", -np.inf), "upper": s.number("upper", np.inf),
+                      "stiffness": s.number("stiffness", positive=True),
+                      "damping": s.number("damping", 0.0, nonneg=True)}
+        s.done()
+        if e["stops"]["lower"] >= e["stops"]["upper"]:
+            s.fail("upper", "upper stop must be above the lower stop")
+    else:
+        e["stops"] = None
+    return e
+
+
+def _element(r, bodies):
+    e = {"name": r.string("name"), "type": r.string("type", choices=ELEMENT_TYPES)}
+    (_truss if e["type"] == "truss" else _rotational)(r, e, bodies)
+    r.done()
+    return e
+
+
+def _motion(r, bodies):
+    p = {"body": _ref(r, "body", bodies)}
+    p["axis"] = r.array("axis", (3,), default=[0.0, 0.0, 1.0], unit=True)
+    m = r.mapping("motion", {"type": "fixed"})
+    p["type"] = m.string("type", choices=MOTION_TYPES)
+    if p["type"] == "harmonic":
+        p["amplitude"] = m.number("amplitude")
+        p["frequency"] = m.number("frequency", positive=True)
+        p["phase"] = m.number("phase", 0.0)
+    elif p["type"] == "ramp":
+        p["height"] = m.number("height")
+        p["start"] = m.number("start", 0.0, nonneg=True)
+        p["rise"] = m.number("rise", positive=True)
+    elif p["type"] == "table":
+        p["t"] = m.array("t", min_len=2)
+        p["s"] = m.array("s", min_len=2)
+        if p["t"].shape != p["s"].shape:
+            m.fail("s", "must have as many values as t")
+        if np.any(np.diff(p["t"]) <= 0):
+            m.fail("t", "must be strictly increasing")
+    m.done()
+    r.done()
+    return p
+
+
+def _solver(r):
+    s = {}
+    dt = r.raw("dt", "auto")
+    if dt != "auto":
+        s["dt"] = r.number("dt", positive=True)
+    else:
+        s["dt"] = None
+    s["force_dt"] = r.boolean("force_dt", False)
+    s["safety"] = r.number("safety", 0.8, positive=True, hi=1.0)
+    s["energy_bound"] = r.number("energy_bound", 0.05, nonneg=True)
+    s["max_speed"] = r.number("max_speed", 100.0, positive=True)
+    s["max_spin"] = r.number("max_spin", 2000.0, positive=True)
+    s["output_rate"] = r.number("output_rate", 200.0, positive=True)
+    r.done()
+    return s
+
+
+def parse_scene(data, source=None, extra_sections=()):
+    """Validate a scene mapping. extra_sections: top-level keys handled by other parsers
+    (e.g. 'contact', 'rig'); they are passed through untouched."""
+    r = Reader(data, "", source)
+    scene = {"name": r.string("name", "scene"), "source": source}
+    scene["gravity"] = r.array("gravity", (3,), default=[0.0, 0.0, -9.81])
+    scene["bodies"] = [_body(b, i) for i, b in enumerate(r.items("bodies"))]
+    if not scene["bodies"]:
+        r.fail("bodies", "a scene needs at least one body")
+    names = [b["name"] for b in scene["bodies"]]
+    _unique(r, "bodies", names)
+    scene["joints"] = [_joint(j, names) for j in r.items("joints")]
+    scene["elements"] = [_element(e, names) for e in r.items("elements")]
+    _unique(r, "joints/elements", [j["name"] for j in scene["joints"] + scene["elements"]])
+    scene["prescribed"] = [_motion(p, names) for p in r.items("prescribed")]
+    driven = [p["body"] for p in scene["prescribed"]]
+    if len(set(driven)) != len(driven):
+        r.fail("prescribed", "a body is driven by two prescribed motions")
+    for b in scene["bodies"]:
+        if b["fixed"] and b["name"] in driven:
+            r.fail("prescribed", f"body {b['name']!r} is fixed and also driven")
+    present = _present_effects(scene)
+    if r.has("effects"):
+        eff = r.raw("effects")
+        if not isinstance(eff, list) or not all(isinstance(e, str) for e in eff):
+            r.fail("effects", "expected a list of effect names")
+        for e in eff:
+            if e not in EFFECTS:
+                r.fail("effects", f"unknown effect {e!r} (known: {', '.join(EFFECTS)})")
+        scene["effects"] = [e for e in EFFECTS if e in eff]
+    else:
+        scene["effects"] = present
+    scene["solver"] = _solver(r.mapping("solver", {}))
+    for key in extra_sections:
+        if r.has(key):
+            scene[key] = r.raw(key)
+    r.done()
+    return scene
+
+
+def _unique(r, what, names):
+    seen = set()
+    for n in names:
+        if n in seen:
+            r.fail(what, f"duplicate name {n!r}")
+        seen.add(n)
+
+
+def _present_effects(scene):
+    eff = ["gravity"]
+    if scene["joints"]:
+        eff.append("joints")
+    if any(e["type"] == "truss" for e in scene["elements"]):
+        eff.append("trusses")
+    rs = [e for e in scene["elements"] if e["type"] == "rotational_spring"]
+    if rs:
+        eff.append("rotational_springs")
+        if any(np.any(e["damping"][1] != 0) for e in rs):
+            eff.append("damping")
+        if any(e["friction"] for e in rs):
+            eff.append("friction")
+        if any(e["stops"] for e in rs):
+            eff.append("stops")
+    return [e for e in EFFECTS if e in eff]
+
+
+__all__ = ["parse_scene", "SceneError"]

@@ -1,0 +1,218 @@
+"""Python API around the core: load a scene, build, run in jitted chunks, collect results."""
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from nposts_sim.core import SolverInstability
+from nposts_sim.core import model as M
+from nposts_sim.core.step import STATUS_TEXT, empty_recording, run_steps
+from nposts_sim.drive import scene_drive
+from nposts_sim.scene import load_scene
+from nposts_sim.scene.build import build
+
+CHUNK_S = 2.0  # simulated seconds per jitted call (bounds the drive buffer)
+
+
+@dataclass
+class Result:
+    """A recording: time series of every body, rotational element and energy."""
+    t: np.ndarray            # (n,) s
+    body_names: list
+    x: np.ndarray            # (n,nb,3) m
+    R: np.ndarray            # (n,nb,3,3)
+    v: np.ndarray            # (n,nb,3) m/s
+    w: np.ndarray            # (n,nb,3) rad/s body frame
+    rs_names: list
+    rs: np.ndarray           # (n,nrs,4) angle rad, rate rad/s, moment N m, friction N m
+    pr_names: list
+    pr: np.ndarray           # (n,npr,4) s m, s_dot, s_ddot, load N
+    energy: dict             # name -> (n,) J
+    energy_ratio: np.ndarray  # (n,)
+    max_penetration: np.ndarray  # (n,) m
+    max_joint_gap: np.ndarray    # (n,) m
+    dt: float
+    steps: int
+    wall_time_s: float
+
+    def angle(self, name):
+        return self.rs[:, self.rs_names.index(name), 0]
+
+    def body(self, name):
+        return self.x[:, self.body_names.index(name)]
+
+    def summary(self, stable=True):
+        sim = float(self.t[-1] - self.t[0]) if len(self.t) > 1 else 0.0
+        sim = max(sim, self.steps * self.dt)
+        ratio = float(self.energy_ratio[-1]) if len(self.energy_ratio) else 1.0
+        return {"sim_time_s": self.steps * self.dt, "wall_time_s": self.wall_time_s,
+                "rtf": self.steps * self.dt / self.wall_time_s if self.wall_time_s > 0 else None,
+                "steps": self.steps, "dt_s": self.dt, "energy_ratio": ratio,
+                "max_energy_ratio_error": float(np.max(np.abs(self.energy_ratio - 1.0)))
+                if len(self.energy_ratio) else 0.0,
+                "max_joint_gap_m": float(np.max(self.max_joint_gap)) if len(self.t) else 0.0,
+                "stable": stable}
+
+
+class Simulator:
+    """sim = Simulator(scene); res = sim.run(duration, output_rate)."""
+
+    def __init__(self, scene, dt=None, force_dt=None, external_drive=None, contact_builder=None):
+        spec = scene if isinstance(scene, dict) and "effects" in scene else load_scene(scene)
+        self.spec = spec
+        if contact_builder is None and spec.get("contact"):
+            from nposts_sim.contact_build import build_contact
+            contact_builder = build_contact
+        self.built = build(spec, dt=dt, force_dt=force_dt, contact_builder=contact_builder)
+        b = self.built
+        self.model = b.model
+        self.state = b.state
+        self._initial = M.copy_state(b.state)
+        cm, cs = b.extra["contact"]
+        if cm is None:
+            try:
+                from nposts_sim.core.contact.kernel import empty_contact
+                cm, cs = empty_contact()
+            except ImportError:  # TEMP until empty_contact lands
+                from nposts_sim.core.contact.kernel import make_contact
+                from nposts_sim.core.contact.geometry import plate
+                cm, cs = make_contact([dict(body=-1, points=np.zeros((1, 3)), area=1.0)],
+                                      [dict(body=-1, surface=plate(0, 0, -1e3, 1, 1))],
+                                      [dict(master=0, slave=0, k_p=1, c_p=0, s_p=0.2, mu=0,
+                                            k_a=1, v_s=1, d_max=0.01)])
+        self.cm, self.cs = cm, cs
+        self._cs0 = type(cs)(*[a.copy() for a in cs])
+        self._drive = scene_drive(b.motions)
+        self.external_drive = external_drive
+        self.output_rate = spec["solver"]["output_rate"]
+        self.steps = 0
+        self._init_prescribed()
+        self.begin_energy()
+
+    # -- set-up -------------------------------------------------------------------------
+    def _init_prescribed(self):
+        row = self.drive_rows(np.array([self.t]))[0]
+        self.state.pr_s[:] = row
+        s = self.state
+        s.E[M.E_BAL0] = 0.0
+        s.E[M.E_REF] = 0.0
+
+    @property
+    def dt(self):
+        return float(self.model.par[M.PAR_DT])
+
+    @property
+    def t(self):
+        return float(self.state.t[0])
+
+    def drive_rows(self, t):
+        return self._drive(t, self.external_drive)
+
+    def reset(self, state=None):
+        M.restore_state(self.state, state if state is not None else self._initial)
+        M.restore_state(self.cs, self._cs0)
+        self.steps = 0
+
+    def snapshot(self):
+        return M.copy_state(self.state), type(self.cs)(*[a.copy() for a in self.cs])
+
+    def restore(self, snap):
+        M.restore_state(self.state, snap[0])
+        M.restore_state(self.cs, snap[1])
+
+    # -- running ------------------------------------------------------------------------
+    def _empty_rec(self):
+        m = self.model
+        return empty_recording(0, len(m.mass), len(m.rs_b1), len(m.pr_body))
+
+    def _probe(self):
+        """Element potentials at the current state, nothing integrated or committed."""
+        drive = self.drive_rows(np.array([self.t, self.t]))
+        run_steps(self.model, self.state, self.cm, self.cs, drive, 0, 1, self._empty_rec(), True)
+
+    def advance(self, nsteps, drive, rec=None, rec_every=1):
+        """Low level: nsteps with drive (nsteps+1, npr, 3); raises SolverInstability."""
+        if rec is None:
+            rec = self._empty_rec()
+        done = run_steps(self.model, self.state, self.cm, self.cs, drive, nsteps, rec_every, rec,
+                         False)
+        self.steps += done
+        if done < nsteps:
+            self._raise_instability()
+        return rec
+
+    def begin_energy(self):
+        """Take the current state as the energy-balance datum (call before a run)."""
+        from nposts_sim.core.energy import balance, kinetic_energy
+        from nposts_sim.core.gravity import gravity_energy
+        s = self.state
+        self._probe()
+        m = self.model
+        s.E[M.E_KIN] = kinetic_energy(m.mass, m.inertia, m.rigid, s.v, s.w)
+        s.E[M.E_GRAV] = gravity_energy(m.mass, m.gravity, s.x)
+        s.E[M.E_DISS] = 0.0
+        s.E[M.E_WORK] = 0.0
+        s.E[M.E_REF] = 0.0
+        s.E[M.E_BAL0] = balance(s.E)
+
+    def run(self, duration, output_rate=None, progress=None):
+        """Run for duration (s) recording at output_rate (Hz; default the scene's)."""
+        rate = output_rate or self.output_rate
+        dt = self.dt
+        every = max(1, int(round(1.0 / (rate * dt))))
+        nsteps = int(round(duration / dt))
+        m = self.model
+        rec = empty_recording(nsteps // every, len(m.mass), len(m.rs_b1), len(m.pr_body))
+        chunk = max(every, int(CHUNK_S / dt) // every * every)
+        t0 = time.perf_counter()
+        done = 0
+        bar = progress(total=nsteps) if progress else None
+        try:
+            while done < nsteps:
+                n = min(chunk, nsteps - done)
+                tt = self.t + dt * np.arange(n + 1)
+                self.advance(n, self.drive_rows(tt), rec, every)
+                done += n
+                if bar:
+                    bar.update(n)
+        finally:
+            if bar:
+                bar.close()
+        wall = time.perf_counter() - t0
+        return self._result(rec, nsteps, wall)
+
+    def _result(self, rec, steps, wall):
+        k = int(rec.n[0])
+        b = self.built
+        energy = {name: rec.E[:k, i] for i, name in enumerate(M.ENERGY_NAMES)}
+        return Result(t=rec.t[:k].copy(), body_names=b.body_names, x=rec.x[:k].copy(),
+                      R=rec.R[:k].copy(), v=rec.v[:k].copy(), w=rec.w[:k].copy(),
+                      rs_names=b.rs_names, rs=rec.rs[:k].copy(), pr_names=b.pr_names,
+                      pr=rec.pr[:k].copy(), energy=energy, energy_ratio=rec.E[:k, M.NE].copy(),
+                      max_penetration=rec.E[:k, M.NE + 1].copy(), max_joint_gap=rec.gap[:k].copy(),
+                      dt=self.dt, steps=steps, wall_time_s=wall)
+
+    def _raise_instability(self):
+        s = self.state
+        code, body = int(s.status[0]), int(s.status[2])
+        b = self.built
+        t = float(s.t[0])
+        if body >= 0:
+            name = b.body_names[body]
+            elem = next((e for bn, _, e in b.dt_table if bn == name), "")
+            speed = float(np.linalg.norm(s.v[body]))
+            spin = float(np.linalg.norm(s.w[body]))
+            value = speed if code != 4 else spin
+            qty = "speed m/s" if code != 4 else "angular speed rad/s"
+            msg = (f"unstable at t = {t:.6f} s: {STATUS_TEXT[code]} on body {name!r} "
+                   f"({qty} = {value:.3g}); stiffest element there: {elem or 'none'}; "
+                   f"dt = {self.dt:.3g} s, stable estimate {b.dt_limit:.3g} s")
+        else:
+            from nposts_sim.core.energy import energy_ratio
+            value = float(energy_ratio(s.E))
+            elem = b.dt_element
+            qty = "energy ratio"
+            msg = (f"unstable at t = {t:.6f} s: energy ratio {value:.4f} left its bound "
+                   f"+-{self.model.par[M.PAR_ENERGY_BOUND]:g}; stiffest element: {elem}; "
+                   f"dt = {self.dt:.3g} s, stable estimate {b.dt_limit:.3g} s")
+        raise SolverInstability(msg, time_s=t, element=elem, quantity=qty, value=value)

@@ -1,0 +1,34 @@
+"""ament_python package nposts_sim: pip-installable, colcon-buildable."""
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "nposts_sim"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=["nposts_sim", "nposts_sim.*", "msg_adapters", "msg_adapters.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+        ("share/" + PACKAGE + "/config", glob("config/*.yaml")),
+        ("share/" + PACKAGE + "/config/scenes", glob("config/scenes/*.yaml")),
+    ],
+    python_requires=">=3.11",
+    install_requires=["numpy", "numba", "PyYAML", "rosbags", "mcap", "matplotlib", "tqdm", "scipy"],
+    extras_require={"test": ["pytest", "hypothesis"], "bench": ["mujoco"]},
+    zip_safe=False,
+    maintainer="nposts_sim developers",
+    maintainer_email="nposts-sim@example.com",
+    description="Virtual N-post shaker rig for a tracked vehicle (ROS 2 Jazzy)",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "nposts = nposts_sim.cli:main",
+            "rig_node = nposts_sim.nodes.rig_node:main",
+            "bag_replay = nposts_sim.nodes.bag_replay:main",
+            "comparator_node = nposts_sim.nodes.comparator_node:main",
+        ],
+    },
+)
