@@ -61,7 +61,7 @@ class Simulator:
         spec = scene if isinstance(scene, dict) and "effects" in scene else load_scene(scene)
         self.spec = spec
         if contact_builder is None and spec.get("contact"):
-            from nposts_sim.contact_build import build_contact
+            from nposts_sim.scene.contact import build_contact
             contact_builder = build_contact
         self.built = build(spec, dt=dt, force_dt=force_dt, contact_builder=contact_builder)
         b = self.built

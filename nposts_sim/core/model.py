@@ -55,7 +55,7 @@ Model = namedtuple("Model", [
     "rs_th0",              # (nrs,) angle when u2 is aligned with u1 (rad)
     "rs_kx", "rs_ky", "rs_kc", "rs_kn",  # torque table (nrs,ntk): angle rad, N m, integral, count
     "rs_dx", "rs_dy", "rs_dn",           # damping table (nrs,ntd): rate rad/s (>=0), N m, count
-    "rs_dimp",             # (nrs,) kg m^2 inertia for linearly implicit damping, 0 = explicit
+    "rs_dimp",             # (nrs,) int64 1 = linearly implicit damping, 0 = explicit
     "rs_fm", "rs_fk", "rs_fvs",          # (nrs,) friction moment N m, asperity N m/rad, rad/s
     "rs_lo", "rs_hi", "rs_sk", "rs_sc",  # (nrs,) stop angles rad, N m/rad, N m s/rad
     # switches and scalars

@@ -27,7 +27,7 @@ from .model import (E_CONTACT, E_DISS, E_SPRING, EFF_CONTACT, EFF_GRAVITY, EFF_P
                     EFF_ROTSPRING, EFF_RS_DAMPING, EFF_RS_FRICTION, EFF_RS_STOPS, EFF_TRUSS, NE,
                     PAR_DT, PAR_ENERGY_BOUND, PAR_VMAX, PAR_WMAX)
 from .prescribed import apply_prescribed
-from .rotspring import rotspring_forces
+from .rotspring import rotdamper_forces, rotspring_forces
 from .springs import truss_forces
 
 # status codes (State.status[0])
@@ -181,9 +181,8 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
             if rotsprings:
                 e, p, slip = rotspring_forces(
                     m.rs_b1, m.rs_b2, m.rs_a1, m.rs_u1, m.rs_u2, m.rs_th0, m.rs_kx, m.rs_ky,
-                    m.rs_kc, m.rs_kn, m.rs_dx, m.rs_dy, m.rs_dn, m.rs_dimp, m.rs_fm, m.rs_fk,
-                    m.rs_fvs, m.rs_lo, m.rs_hi, m.rs_sk, m.rs_sc, damping, friction, stops, dt,
-                    R, w, T, s.rs_anchor, s.rs_out, commit)
+                    m.rs_kc, m.rs_kn, m.rs_fm, m.rs_fk, m.rs_fvs, m.rs_lo, m.rs_hi, m.rs_sk,
+                    friction, stops, R, w, T, s.rs_anchor, s.rs_out, commit)
                 espring += e
                 pdiss += p
                 E[E_DISS] += slip
@@ -191,6 +190,12 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
                 e, p, pen, _ = contact_pass(cm, cs, x, R, v, w, F, T, dt, commit)
                 econtact += e
                 pdiss += p
+            if rotsprings and (damping or stops):
+                # last: the implicit form needs every other torque of the pass
+                pdiss += rotdamper_forces(
+                    m.rs_b1, m.rs_b2, m.rs_a1, m.rs_u1, m.rs_u2, m.rs_th0, m.rs_dx, m.rs_dy,
+                    m.rs_dn, m.rs_dimp, m.rs_lo, m.rs_hi, m.rs_sk, m.rs_sc, damping, stops, free,
+                    inv_inertia, inertia, dt, R, w, T, s.rs_out, commit)
             if corrector:
                 E[E_SPRING] = espring
                 E[E_CONTACT] = econtact

@@ -60,10 +60,15 @@ class Limit:
         self.gamma = np.zeros(nb)
         self.top = [("", 0.0, 0.0)] * nb  # (element, omega^2, gamma) largest contribution
 
-    def add(self, bodies, name, omega2, gamma):
-        for b in bodies:
-            if b < 0:
+    def add(self, b1, b2, name, k, c, lam1, lam2):
+        """Element of stiffness k, damping c between bodies b1, b2 (-1: none or not free)
+        whose largest mobilities at the element are lam1, lam2. Body i gets the Gershgorin
+        row bound of the element's mass-normalised matrix: k (lam_i + sqrt(lam_i lam_j))."""
+        for b, li, lj in ((b1, lam1, lam2), (b2, lam2, lam1)):
+            if b < 0 or li <= 0.0:
                 continue
+            f = li + np.sqrt(li * lj)
+            omega2, gamma = k * f, c * f
             self.w2[b] += omega2
             self.gamma[b] += gamma
             if omega2 + gamma ** 2 > self.top[b][1] + self.top[b][2] ** 2:

@@ -7,10 +7,22 @@ from .errors import SceneError
 from .parse import parse_scene
 
 
+def _expand(data, source):
+    """A `rig:` section is expanded into the vehicle-on-rig scene (other keys override)."""
+    if not isinstance(data, dict) or "rig" not in data:
+        return data
+    from nposts_sim.rig.vehicle import expand_rig
+    out = expand_rig(data["rig"], source)
+    out.update({k: v for k, v in data.items() if k != "rig"})
+    out["rig"] = data["rig"]
+    return out
+
+
 def load_scene(path_or_dict, extra_sections=("contact", "rig", "outputs")):
     """Load and validate a scene from a YAML path, a scene name in config/scenes, or a dict."""
     if isinstance(path_or_dict, dict):
-        return parse_scene(path_or_dict, source="<dict>", extra_sections=extra_sections)
+        return parse_scene(_expand(path_or_dict, "<dict>"), source="<dict>",
+                           extra_sections=extra_sections)
     from nposts_sim.paths import config_dir, load_yaml
     p = Path(path_or_dict)
     if not p.exists() and not p.suffix:
@@ -20,7 +32,7 @@ def load_scene(path_or_dict, extra_sections=("contact", "rig", "outputs")):
     if not p.exists():
         raise InputError(f"scene {str(path_or_dict)!r}: no such file (nor a scene of that "
                          f"name in {config_dir() / 'scenes'})")
-    return parse_scene(load_yaml(p), source=str(p), extra_sections=extra_sections)
+    return parse_scene(_expand(load_yaml(p), str(p)), source=str(p), extra_sections=extra_sections)
 
 
 __all__ = ["load_scene", "parse_scene", "SceneError"]

@@ -86,8 +86,13 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
         return point_mobility(inv_mass[i], inv_I_world[i], r_world)
 
     limit = Limit(nb)
-    _add = limit.add
-    limit.add = lambda bs, name, w2, g: _add([b for b in bs if b >= 0 and free[b]], name, w2, g)
+
+    def lam_of(i, r_world, n=None):
+        """Largest mobility of body i at point r (along n if given); 0 if not free."""
+        if i < 0 or not free[i]:
+            return 0.0
+        W = mobility(i, r_world)
+        return float(n @ W @ n) if n is not None else float(np.max(np.linalg.eigvalsh(W)))
     pins = {k: [] for k in ("b1", "b2", "r1", "r2", "axis", "k", "c")}
     pin_joint = []
     joint_names = []
@@ -105,12 +110,14 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
                 "cylindrical": [(p + h * a, line), (p - h * a, line)],
                 "prismatic": [(p + h * a, line), (p - h * a, line), (p + 2 * h * u, line)],
                 "fixed": [(p, full), (p + 2 * h * a, full), (p + 2 * h * u, full)],
+                "point_on_line": [(p, line)],
             }[j["type"]]
             for pw, ax in layout:
                 i1, r1 = B.local(j["body1"], pw)
                 i2, r2 = B.local(j["body2"], pw)
-                W = mobility(i1, pw - B.x[i1]) + mobility(i2, pw - B.x[i2])
-                lam = float(np.max(np.linalg.eigvalsh(W)))
+                l1 = lam_of(i1, pw - B.x[i1])
+                l2 = lam_of(i2, pw - B.x[i2])
+                lam = l1 + l2
                 k = j["stiffness"]
                 c = j["damping"]
                 if c is None:
@@ -119,7 +126,7 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
                                     (i1, i2, r1, r2, ax, k, c)):
                     pins[key].append(val)
                 pin_joint.append(ji)
-                limit.add((i1, i2), f"joint {j['name']!r} ({j['type']} penalty)", k * lam, c * lam)
+                limit.add(i1, i2, f"joint {j['name']!r} ({j['type']} penalty)", k, c, l1, l2)
     trs = {k: [] for k in ("b1", "b2", "r1", "r2", "k", "c", "l0", "ten")}
     truss_names = []
     rss = []
@@ -132,16 +139,17 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
             ln = float(np.linalg.norm(d))
             l0 = ln if e["length"] is None else e["length"]
             n = d / ln if ln > 0 else np.array([0, 0, 1.0])
-            lam = float(n @ (mobility(i1, e["point1"] - B.x[i1]) + mobility(i2, e["point2"] - B.x[i2])) @ n)
+            l1 = lam_of(i1, e["point1"] - B.x[i1], n)
+            l2 = lam_of(i2, e["point2"] - B.x[i2], n)
             for key, val in zip(("b1", "b2", "r1", "r2", "k", "c", "l0", "ten"),
                                 (i1, i2, r1, r2, e["stiffness"], e["damping"], l0,
                                  1 if e["tension_only"] else 0)):
                 trs[key].append(val)
-            limit.add((i1, i2), f"truss {e['name']!r}", e["stiffness"] * lam, e["damping"] * lam)
+            limit.add(i1, i2, f"truss {e['name']!r}", e["stiffness"], e["damping"], l1, l2)
         elif e["type"] == "rotational_spring" and "rotational_springs" in eff:
             rss.append(e)
     rs_names = [e["name"] for e in rss]
-    rs = _rotational_arrays(rss, B, inv_I_world, eff, limit, dt)
+    rs = _rotational_arrays(rss, B, inv_I_world, eff, limit, free)
     npr = len(motions)
     pr_body = np.array([B.index[p["body"]] for p in motions], dtype=np.int64)
     pr_axis = np.array([p["axis"] for p in motions]).reshape(npr, 3)
@@ -216,7 +224,7 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
                  extra=dict(extra, contact=(cm, cs)))
 
 
-def _rotational_arrays(rss, B, inv_I_world, eff, limit, dt):
+def _rotational_arrays(rss, B, inv_I_world, eff, limit, free):
     n = len(rss)
     ntk = max([len(e["torque"][0]) for e in rss] + [2])
     ntd = max([len(e["damping"][0]) for e in rss] + [2])
@@ -227,7 +235,8 @@ def _rotational_arrays(rss, B, inv_I_world, eff, limit, dt):
         out[k] = np.zeros((n, ntk))
     for k in ("rs_dx", "rs_dy"):
         out[k] = np.zeros((n, ntd))
-    for k in ("rs_th0", "rs_dimp", "rs_fm", "rs_fk", "rs_fvs", "rs_lo", "rs_hi", "rs_sk", "rs_sc"):
+    out["rs_dimp"] = np.zeros(n, dtype=np.int64)
+    for k in ("rs_th0", "rs_fm", "rs_fk", "rs_fvs", "rs_lo", "rs_hi", "rs_sk", "rs_sc"):
         out[k] = np.zeros(n)
     for i, e in enumerate(rss):
         i1, i2 = B.index[e["body1"]], B.index[e["body2"]]
@@ -251,13 +260,15 @@ def _rotational_arrays(rss, B, inv_I_world, eff, limit, dt):
         out["rs_dn"][i] = len(dx)
         out["rs_dx"][i, :len(dx)] = dx
         out["rs_dy"][i, :len(dx)] = dy
-        lam = float(a @ (inv_I_world[i1] + inv_I_world[i2]) @ a)
+        l1 = float(a @ inv_I_world[i1] @ a) if free[i1] else 0.0
+        l2 = float(a @ inv_I_world[i2] @ a) if free[i2] else 0.0
+        lam = l1 + l2
         k = float(np.max(np.abs(np.diff(ky) / np.diff(kx)))) if len(kx) > 1 else 0.0
         c = 0.0
         if "damping" in eff:
             slope = float(np.max(np.diff(dy) / np.diff(dx)))
             if e["damping_mode"] == "implicit":
-                out["rs_dimp"][i] = 1.0 / lam if lam > 0 else 0.0
+                out["rs_dimp"][i] = 1   # unconditionally stable: left out of the dt limit
             else:
                 c += slope
         f = e["friction"]
@@ -271,8 +282,10 @@ def _rotational_arrays(rss, B, inv_I_world, eff, limit, dt):
             out["rs_lo"][i], out["rs_hi"][i] = s["lower"], s["upper"]
             out["rs_sk"][i], out["rs_sc"][i] = s["stiffness"], s["damping"]
             k += s["stiffness"]
-            c += s["damping"]
+            if e["damping_mode"] != "implicit":
+                c += s["damping"]
         else:
             out["rs_lo"][i], out["rs_hi"][i] = -np.inf, np.inf
-        limit.add((i1, i2), f"rotational spring {e['name']!r}", k * lam, c * lam)
+        limit.add(i1 if free[i1] else -1, i2 if free[i2] else -1,
+                  f"rotational spring {e['name']!r}", k, c, l1, l2)
     return out

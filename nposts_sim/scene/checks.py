@@ -1,9 +1,12 @@
 """Small typed readers for validated scene values (raise SceneError with the key path)."""
 import math
+import re
 
 import numpy as np
 
 from .errors import SceneError
+
+_FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 
 class Reader:
@@ -36,6 +39,8 @@ class Reader:
         v = self.raw(key, default)
         if v is default and default is not ...:
             return default
+        if isinstance(v, str) and _FLOAT.fullmatch(v.strip()):
+            v = float(v)  # YAML 1.1 reads 1e6 / 2.0e6 (no sign in the exponent) as a string
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             self.fail(key, f"expected a number, got {v!r}")
         v = float(v)

@@ -8,7 +8,7 @@ import numpy as np
 from .checks import Reader
 from .errors import SceneError
 
-JOINT_TYPES = ("spherical", "revolute", "cylindrical", "prismatic", "fixed")
+JOINT_TYPES = ("spherical", "revolute", "cylindrical", "prismatic", "fixed", "point_on_line")
 ELEMENT_TYPES = ("truss", "rotational_spring")
 MOTION_TYPES = ("fixed", "harmonic", "ramp", "table", "external")
 EFFECTS = ("gravity", "joints", "trusses", "rotational_springs", "damping", "friction", "stops",
@@ -240,6 +240,7 @@ def parse_scene(data, source=None, extra_sections=()):
     for b in scene["bodies"]:
         if b["fixed"] and b["name"] in driven:
             r.fail("prescribed", f"body {b['name']!r} is fixed and also driven")
+    scene["has_contact"] = bool(r.has("contact"))
     present = _present_effects(scene)
     if r.has("effects"):
         eff = r.raw("effects")
@@ -271,6 +272,8 @@ def _present_effects(scene):
     eff = ["gravity"]
     if scene["joints"]:
         eff.append("joints")
+    if scene.get("has_contact"):
+        eff += ["contact", "contact_friction"]
     if any(e["type"] == "truss" for e in scene["elements"]):
         eff.append("trusses")
     rs = [e for e in scene["elements"] if e["type"] == "rotational_spring"]

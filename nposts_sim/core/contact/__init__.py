@@ -1,9 +1,9 @@
 """Point-polygon penalty contact with asperity friction (paper section 4)."""
-from .friction import asperity_1d, asperity_vec
+from .friction import asperity_1d, asperity_3, asperity_vec
 from .geometry import (N_TAGS, TAG_PLATE, TAG_RAIL, TAG_STOP, PolySurface, cylinder_stop, dishpan,
                        make_surface, merge, plate, side_rail, wheel_points)
-from .kernel import (ContactModel, ContactState, build_contact_model, contact_pass, find_contacts,
-                     init_contact_state, make_contact)
+from .kernel import (CNT_SEARCHES, CNT_TESTS, CNT_VISITS, ContactModel, ContactState, build_contact_model,
+                     contact_pass, empty_contact, find_contacts, init_contact_state, make_contact)
 from .normal import normal_force
 from .params import STATIC_WHEEL_LOAD, wheel_pan_parameters
 from .timestep import contact_dt_limit

@@ -4,7 +4,8 @@ Build (numpy): an AABB tree over each slave surface's polygons and a bounding-sp
 each master surface's points, split in 2 recursively (median along the widest axis) down to one
 polygon / one point per leaf. Node arrays are flat and global over all surfaces; child = -1 at
 leaves. Search (Numba): simultaneous descent; a (sphere, box) pair survives if the sphere centre
-lies in the box grown by (sphere radius + d_max + EPS); leaf-leaf pairs run the exact test.
+lies in the box grown by (sphere radius + d_max + EPS); leaf-leaf pairs run the exact test
+(details in search_tree).
 Master points are mapped into the slave frame with xf = (Rrel (9, row-major), trel (3)):
 p_s = Rrel p + trel, Rrel = R_s^T R_m, trel = R_s^T (x_m - x_s).
 """
@@ -70,6 +71,14 @@ def build_sphere_tree(pts, node0, pt0):
 
 
 # ---------------------------------------------------------------- search (numba)
+# Calling convention of the search kernels (they are called once per pair per pass):
+# plain arrays and scalars only (never the ContactModel/ContactState tuples: a non-inlined call
+# taking a tuple increfs/decrefs every member), no array views, the transform xf is loaded into
+# locals once. Results go to best_d / best_poly / bits, indexed by k = master point - p0:
+#   best_poly[k] = -1 and best_d[k] = inf for every k not claimed (the caller must restore this
+#   after reading a claim, see kernel._take); bits[k >> 6] bit (k & 63) marks the claimed k.
+# Each kernel returns its counts and the claimed range (n_tests, n_visits, kmin, kmax)
+# (kmin > kmax: nothing claimed).
 @njit(cache=True, inline="always")
 def xf_point(xf, px, py, pz):
     """p_s = Rrel p + trel (xf: 9 row-major + 3)."""
@@ -78,7 +87,7 @@ def xf_point(xf, px, py, pz):
             xf[6] * px + xf[7] * py + xf[8] * pz + xf[11])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def point_poly(px, py, pz, j, verts, polys, normals, d_max):
     """Depth d = -(p - v0).n of point p below polygon j's plane if 0 < d <= d_max and the
     projection lies inside the convex polygon (edge tests cross(b-a, p-a).n >= 0); else -1."""
@@ -99,59 +108,113 @@ def point_poly(px, py, pz, j, verts, polys, normals, d_max):
 
 
 @njit(cache=True, inline="always")
-def _claim(k, j, d, best_d, best_poly):
+def _claim(k, j, d, best_d, best_poly, bits):
     """Keep the smallest depth per point; ties -> lowest polygon index (deterministic)."""
-    if d < best_d[k] or (d == best_d[k] and j < best_poly[k]):
+    bp = best_poly[k]
+    if bp < 0:
+        best_d[k] = d
+        best_poly[k] = j
+        bits[k >> 6] |= np.uint64(1) << np.uint64(k & 63)
+    elif d < best_d[k] or (d == best_d[k] and j < bp):
         best_d[k] = d
         best_poly[k] = j
 
 
 @njit(cache=True)
-def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, d_max, best_d, best_poly, counters):
-    """All pairs: master points p0..p1-1 x slave polygons q0..q1-1. best_* indexed by point - p0."""
+def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, hi0, hi1, hi2, d_max,
+                 best_d, best_poly, bits):
+    """Reference search, master points p0..p1-1 x slave polygons q0..q1-1: every point inside
+    the slave root box [lo, hi] grown by d_max + EPS is tested against every polygon.
+    Returns (n_tests, 0, kmin, kmax)."""
+    a0 = xf[0]; a1 = xf[1]; a2 = xf[2]; a3 = xf[3]; a4 = xf[4]; a5 = xf[5]
+    a6 = xf[6]; a7 = xf[7]; a8 = xf[8]; t0 = xf[9]; t1 = xf[10]; t2 = xf[11]
+    g = d_max + EPS
+    lo0 -= g; lo1 -= g; lo2 -= g; hi0 += g; hi1 += g; hi2 += g
+    ntest = 0; kmin = p1 - p0; kmax = -1
     for i in range(p0, p1):
-        px, py, pz = xf_point(xf, pts[i, 0], pts[i, 1], pts[i, 2])
+        qx = pts[i, 0]; qy = pts[i, 1]; qz = pts[i, 2]
+        px = a0 * qx + a1 * qy + a2 * qz + t0
+        py = a3 * qx + a4 * qy + a5 * qz + t1
+        pz = a6 * qx + a7 * qy + a8 * qz + t2
+        if px < lo0 or px > hi0 or py < lo1 or py > hi1 or pz < lo2 or pz > hi2:
+            continue
+        k = i - p0
         for j in range(q0, q1):
-            counters[0] += 1
+            ntest += 1
             d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
             if d > 0.0:
-                _claim(i - p0, j, d, best_d, best_poly)
+                _claim(k, j, d, best_d, best_poly, bits)
+                if k < kmin:
+                    kmin = k
+                kmax = k
+    return ntest, 0, kmin, kmax
 
 
 @njit(cache=True)
-def search_tree(pts, p0, sph_c, sph_r, sph_child, sph_pt, s_root,
+def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                 box_min, box_max, box_child, box_poly, b_root,
-                xf, verts, polys, normals, d_max, best_d, best_poly, stack, counters):
-    """Simultaneous sphere-tree / box-tree descent; same result as search_brute."""
+                xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack):
+    """Simultaneous sphere-tree / box-tree descent; same claims as search_brute.
+
+    A (sphere, box) pair survives if the sphere centre lies in the box grown by
+    (radius + d_max + EPS); against a leaf box (one polygon) the sphere must also reach the
+    polygon's depth window: signed distance s of the centre from the plane with
+    -(d_max + r + EPS) <= s < r + EPS. The box is split while it is the larger node (or the
+    sphere is a leaf), otherwise the sphere; leaf-leaf pairs run the exact test.
+    Returns (n_tests, n_visits, kmin, kmax)."""
+    a0 = xf[0]; a1 = xf[1]; a2 = xf[2]; a3 = xf[3]; a4 = xf[4]; a5 = xf[5]
+    a6 = xf[6]; a7 = xf[7]; a8 = xf[8]; t0 = xf[9]; t1 = xf[10]; t2 = xf[11]
+    nstack = stack.shape[0]
+    ntest = 0; nvisit = 0; kmin = p1 - p0; kmax = -1
     stack[0, 0] = s_root; stack[0, 1] = b_root
     top = 1
     while top > 0:
         top -= 1
         s = stack[top, 0]; b = stack[top, 1]
-        counters[1] += 1
-        cx, cy, cz = xf_point(xf, sph_c[s, 0], sph_c[s, 1], sph_c[s, 2])
-        g = sph_r[s] + d_max + EPS
+        nvisit += 1
+        qx = sph_c[s, 0]; qy = sph_c[s, 1]; qz = sph_c[s, 2]
+        cx = a0 * qx + a1 * qy + a2 * qz + t0
+        cy = a3 * qx + a4 * qy + a5 * qz + t1
+        cz = a6 * qx + a7 * qy + a8 * qz + t2
+        r = sph_r[s]
+        g = r + d_max + EPS
         if (cx < box_min[b, 0] - g or cx > box_max[b, 0] + g or cy < box_min[b, 1] - g
                 or cy > box_max[b, 1] + g or cz < box_min[b, 2] - g or cz > box_max[b, 2] + g):
             continue
         s_leaf = sph_child[s, 0] < 0
-        b_leaf = box_child[b, 0] < 0
-        if s_leaf and b_leaf:
-            i = sph_pt[s]; j = box_poly[b]
-            px, py, pz = xf_point(xf, pts[i, 0], pts[i, 1], pts[i, 2])
-            counters[0] += 1
-            d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
-            if d > 0.0:
-                _claim(i - p0, j, d, best_d, best_poly)
-            continue
-        if top + 2 > stack.shape[0]:
+        if box_child[b, 0] < 0:
+            j = box_poly[b]
+            if s_leaf:
+                # leaf sphere centre == its point (bitwise), so (cx, cy, cz) is the transformed point
+                ntest += 1
+                d = point_poly(cx, cy, cz, j, verts, polys, normals, d_max)
+                if d > 0.0:
+                    k = sph_pt[s] - p0
+                    _claim(k, j, d, best_d, best_poly, bits)
+                    if k < kmin:
+                        kmin = k
+                    if k > kmax:
+                        kmax = k
+                continue
+            v = polys[j, 0]
+            sd = ((cx - verts[v, 0]) * normals[j, 0] + (cy - verts[v, 1]) * normals[j, 1]
+                  + (cz - verts[v, 2]) * normals[j, 2])
+            if sd >= r + EPS or sd < -g:
+                continue
+            split_sphere = True
+        elif s_leaf:
+            split_sphere = False
+        else:
+            half = 0.5 * max(box_max[b, 0] - box_min[b, 0], box_max[b, 1] - box_min[b, 1],
+                             box_max[b, 2] - box_min[b, 2])
+            split_sphere = r >= half
+        if top + 2 > nstack:
             raise RuntimeError("contact search stack overflow")
-        half = 0.5 * max(box_max[b, 0] - box_min[b, 0], box_max[b, 1] - box_min[b, 1],
-                         box_max[b, 2] - box_min[b, 2])
-        if b_leaf or (not s_leaf and sph_r[s] >= half):
+        if split_sphere:
             stack[top, 0] = sph_child[s, 0]; stack[top, 1] = b
             stack[top + 1, 0] = sph_child[s, 1]; stack[top + 1, 1] = b
         else:
             stack[top, 0] = s; stack[top, 1] = box_child[b, 0]
             stack[top + 1, 0] = s; stack[top + 1, 1] = box_child[b, 1]
         top += 2
+    return ntest, nvisit, kmin, kmax

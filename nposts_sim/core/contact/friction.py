@@ -48,27 +48,28 @@ def asperity_1d(u, u_dot, anchor, k_a, f_max, v_s, dt=0.0):
 
 
 @njit(cache=True)
-def asperity_vec(pc, vt, anchor, n, k_a, f_max, v_s, dt, f_out, a_out):
-    """Vector asperity friction in a tangent plane with unit normal n (all (3,) arrays, one frame).
+def asperity_3(pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, k_a, f_max, v_s, dt):
+    """Vector asperity friction on scalars (the contact kernel's form: no arrays, no views).
 
-    pc contact position (m), vt tangential relative velocity (m/s), anchor (m), k_a spring (N/m,
-    already times area), f_max = mu N (N). Writes the tangential force on the moving side to f_out
-    and the new anchor to a_out (may alias anchor). Returns (spring_energy J, dissipated_power W).
+    pc contact position (m), vt tangential relative velocity (m/s), a anchor (m), n unit normal,
+    all in one frame; k_a spring (N/m, already times area), f_max = mu N (N), v_s > 0 (m/s).
+    Returns (fx, fy, fz, ax', ay', az', spring_energy J, dissipated_power W): the tangential force
+    on the moving side and the new anchor.
     """
-    ux = pc[0] - anchor[0]; uy = pc[1] - anchor[1]; uz = pc[2] - anchor[2]
-    un = ux * n[0] + uy * n[1] + uz * n[2]
-    ux -= un * n[0]; uy -= un * n[1]; uz -= un * n[2]
+    ux = pcx - ax; uy = pcy - ay; uz = pcz - az
+    un = ux * nx + uy * ny + uz * nz
+    ux -= un * nx; uy -= un * ny; uz -= un * nz
     if k_a > 0.0:
         sx = -k_a * ux; sy = -k_a * uy; sz = -k_a * uz
     else:
         sx = 0.0; sy = 0.0; sz = 0.0
-    sp = math.sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2])
+    sp = math.sqrt(vtx * vtx + vty * vty + vtz * vtz)
     den = sp if sp > v_s else v_s
     if den > 0.0:
         g = f_max / den
     else:
         g = 0.0
-    cx = -g * vt[0]; cy = -g * vt[1]; cz = -g * vt[2]
+    cx = -g * vtx; cy = -g * vty; cz = -g * vtz
     p = g * sp * sp
     fx = sx + cx; fy = sy + cy; fz = sz + cz
     fm = math.sqrt(fx * fx + fy * fy + fz * fz)
@@ -87,12 +88,27 @@ def asperity_vec(pc, vt, anchor, n, k_a, f_max, v_s, dt, f_out, a_out):
         slip = True
     else:
         slip = False
-    f_out[0] = fx; f_out[1] = fy; f_out[2] = fz
     if k_a <= 0.0:
-        a_out[0] = pc[0]; a_out[1] = pc[1]; a_out[2] = pc[2]
-        return 0.0, p
+        return fx, fy, fz, pcx, pcy, pcz, 0.0, p
     if slip:
-        a_out[0] = pc[0] + sx / k_a; a_out[1] = pc[1] + sy / k_a; a_out[2] = pc[2] + sz / k_a
+        bx = pcx + sx / k_a; by = pcy + sy / k_a; bz = pcz + sz / k_a
     else:  # stick: only the normal offset of the anchor is dropped (no tangential drift)
-        a_out[0] = anchor[0] + un * n[0]; a_out[1] = anchor[1] + un * n[1]; a_out[2] = anchor[2] + un * n[2]
-    return 0.5 * (sx * sx + sy * sy + sz * sz) / k_a, p
+        bx = ax + un * nx; by = ay + un * ny; bz = az + un * nz
+    return fx, fy, fz, bx, by, bz, 0.5 * (sx * sx + sy * sy + sz * sz) / k_a, p
+
+
+@njit(cache=True)
+def asperity_vec(pc, vt, anchor, n, k_a, f_max, v_s, dt, f_out, a_out):
+    """Vector asperity friction in a tangent plane with unit normal n (all (3,) arrays, one frame).
+
+    pc contact position (m), vt tangential relative velocity (m/s), anchor (m), k_a spring (N/m,
+    already times area), f_max = mu N (N). Writes the tangential force on the moving side to f_out
+    and the new anchor to a_out (may alias anchor). Returns (spring_energy J, dissipated_power W).
+    Array wrapper of `asperity_3` (same arithmetic).
+    """
+    fx, fy, fz, bx, by, bz, e, p = asperity_3(pc[0], pc[1], pc[2], vt[0], vt[1], vt[2],
+                                              anchor[0], anchor[1], anchor[2], n[0], n[1], n[2],
+                                              k_a, f_max, v_s, dt)
+    f_out[0] = fx; f_out[1] = fy; f_out[2] = fz
+    a_out[0] = bx; a_out[1] = by; a_out[2] = bz
+    return e, p

@@ -1,14 +1,23 @@
 """Contact model arrays, state, builder and the one jitted contact pass (paper eq 17-24).
 
 Body index -1 = the fixed world (x=0, R=I, v=w=0; no accumulation).
+
+Performance contract of the jitted code (numba): only `contact_pass` takes the ContactModel /
+ContactState tuples; it binds their members to locals once and hands plain arrays and scalars
+to the helpers (a non-inlined call taking a large tuple increfs/decrefs every member), and no
+array views are created in loops. Per pair the master's bounding sphere is first culled against
+the slave's root box; only then is the (tree or brute-force) search run, and the contact loop
+visits only the claimed points (bit set `ContactState.bits`) and the points committed in
+contact at the previous pass (`ContactState.contact_pts`), never all master points.
 """
 from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+from numba.cpython.unsafe.numbers import trailing_zeros
 
-from .bvh import build_box_tree, build_sphere_tree, search_brute, search_tree, xf_point
-from .friction import asperity_vec
+from .bvh import EPS, build_box_tree, build_sphere_tree, search_brute, search_tree
+from .friction import asperity_3
 from .geometry import N_TAGS, PolySurface
 from .normal import normal_force
 
@@ -50,6 +59,14 @@ class ContactModel(NamedTuple):
     d_max: np.ndarray         # (npr,) max depth caught behind a polygon (m)
 
 
+# indices into ContactState.counters (cumulative over all passes and find_contacts calls since the
+# state was made / restored; never reset by contact_pass)
+CNT_TESTS = 0    # exact point-polygon tests
+CNT_VISITS = 1   # sphere-node x box-node pair visits of the tree descent (0 for brute force)
+CNT_SEARCHES = 2  # pair searches that passed the bounding-sphere / root-box cull
+N_COUNTERS = 3
+
+
 class ContactState(NamedTuple):
     anchor: np.ndarray        # (NPP,3) friction anchor, slave body frame (m) (committed)
     in_contact: np.ndarray    # (NPP,) int8 1 = in contact at the last committed pass
@@ -57,12 +74,18 @@ class ContactState(NamedTuple):
     pair_tag_contacts: np.ndarray  # (npr,3) int contacts per pair per poly tag, last committed pass
     pair_force: np.ndarray    # (npr,3) world force on the master body, last committed pass (N)
     pair_max_pen: np.ndarray  # (npr,) max depth, last committed pass (m)
-    counters: np.ndarray      # (2,) int exact point-polygon tests, node-pair visits (last pass)
-    best_d: np.ndarray        # (maxm,) work: depth per master point
-    best_poly: np.ndarray     # (maxm,) int work: polygon per master point (-1 none)
+    contact_pts: np.ndarray   # (NPP,) int committed contact list: for pair p, entries
+                              #   pr_pp0[p] .. pr_pp0[p] + pair_contacts[p] - 1 are the master
+                              #   point offsets k (point - m_pt0) in contact, ascending
+    counters: np.ndarray      # (3,) int64 CUMULATIVE search counters, see CNT_*: [0] exact
+                              #   point-polygon tests, [1] tree node-pair visits, [2] pair searches
+                              #   past the cull. Zero after init/empty_contact; contact_pass only
+                              #   adds (take differences to measure one pass)
+    best_d: np.ndarray        # (maxm,) work: depth per master point; inf between passes
+    best_poly: np.ndarray     # (maxm,) int work: polygon per master point; -1 between passes
+    bits: np.ndarray          # (maxm//64+1,) uint64 work: claimed master points; 0 between passes
     stack: np.ndarray         # (nstack,2) int work: descent stack
-    xf: np.ndarray            # (12,) work: master->slave transform
-    wv: np.ndarray            # (4,3) work vectors
+    xf: np.ndarray            # (12,) work: master->slave transform of the last searched pair
 
 
 def build_contact_model(masters, slaves, pairs, use_tree=True):
@@ -132,16 +155,37 @@ def init_contact_state(cm):
     nstack = 2 * max([dm[a] + ds[b] for a, b in zip(cm.pr_master, cm.pr_slave)], default=1) + 8
     npp = int(cm.pr_pp0[-1]); npr = len(cm.pr_master)
     maxm = int(np.diff(cm.m_pt0).max()) if len(cm.m_body) else 1
+    return _state(npp, npr, maxm, nstack)
+
+
+def _state(npp, npr, maxm, nstack):
     return ContactState(np.zeros((npp, 3)), np.zeros(npp, np.int8), np.zeros(npr, np.int64),
                         np.zeros((npr, N_TAGS), np.int64), np.zeros((npr, 3)), np.zeros(npr),
-                        np.zeros(2, np.int64), np.full(maxm, np.inf), np.full(maxm, -1, np.int64),
-                        np.zeros((nstack, 2), np.int64), np.zeros(12), np.zeros((4, 3)))
+                        np.zeros(npp, np.int64), np.zeros(N_COUNTERS, np.int64),
+                        np.full(maxm, np.inf), np.full(maxm, -1, np.int64),
+                        np.zeros(maxm // 64 + 1, np.uint64), np.zeros((nstack, 2), np.int64), np.zeros(12))
 
 
 def make_contact(masters, slaves, pairs, use_tree=True):
     """(ContactModel, ContactState) ready for contact_pass."""
     cm = build_contact_model(masters, slaves, pairs, use_tree)
     return cm, init_contact_state(cm)
+
+
+def empty_contact(use_tree=True):
+    """(ContactModel, ContactState) with no masters, slaves or pairs, for scenes without contact.
+
+    Every field has the dtype, ndim and (C) layout of a real model's, so a jitted solver step
+    compiled for one accepts the other without recompiling; contact_pass on it returns
+    (0.0, 0.0, 0.0, 0), touches neither F/T nor the state, and leaves cs.counters at 0.
+    """
+    i0 = lambda *sh: np.zeros(sh, np.int64)  # noqa: E731
+    f0 = lambda *sh: np.zeros(sh)  # noqa: E731
+    cm = ContactModel(
+        bool(use_tree), i0(0), i0(1), f0(0, 3), f0(0), i0(0), f0(0, 3), f0(0), i0(0, 2), i0(0),
+        i0(0), i0(1), f0(0, 3), i0(0, 4), f0(0, 3), i0(0), i0(0), f0(0, 3), f0(0, 3), i0(0, 2), i0(0),
+        i0(0), i0(0), i0(1), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0))
+    return cm, _state(0, 0, 1, 1)
 
 
 # ---------------------------------------------------------------- jitted
@@ -166,24 +210,36 @@ def _set_xform(xf, x, R, mb, sb):
 
 
 @njit(cache=True)
-def search_pair(cm, cs, p, x, R, use_tree):
-    """Fill cs.best_d / cs.best_poly (index = master point - m_pt0) for pair p; returns (i0, n)."""
-    ms = cm.pr_master[p]; ss = cm.pr_slave[p]
-    _set_xform(cs.xf, x, R, cm.m_body[ms], cm.s_body[ss])
-    i0 = cm.m_pt0[ms]; i1 = cm.m_pt0[ms + 1]
-    for k in range(i1 - i0):
-        cs.best_d[k] = np.inf
-        cs.best_poly[k] = -1
-    q0 = cm.s_poly0[ss]; q1 = cm.s_poly0[ss + 1]
+def search_pair(x, R, mb, sb, p0, p1, q0, q1, s_root, b_root, d_max, use_tree,
+                pts, sph_c, sph_r, sph_child, sph_pt, box_min, box_max, box_child, box_poly,
+                verts, polys, normals, xf, best_d, best_poly, bits, stack, counters):
+    """Search one pair: master points p0..p1-1 (body mb, sphere root s_root) against slave
+    polygons q0..q1-1 (body sb, box root b_root). Sets xf, culls the master's bounding sphere
+    (grown by d_max) against the slave's root box, then runs the tree or brute-force search
+    into best_d / best_poly / bits (index k = point - p0; see bvh) and adds to counters.
+    Returns the claimed range (kmin, kmax); kmin > kmax when nothing was claimed."""
+    _set_xform(xf, x, R, mb, sb)
+    qx = sph_c[s_root, 0]; qy = sph_c[s_root, 1]; qz = sph_c[s_root, 2]
+    cx = xf[0] * qx + xf[1] * qy + xf[2] * qz + xf[9]
+    cy = xf[3] * qx + xf[4] * qy + xf[5] * qz + xf[10]
+    cz = xf[6] * qx + xf[7] * qy + xf[8] * qz + xf[11]
+    g = sph_r[s_root] + d_max + EPS
+    if (cx < box_min[b_root, 0] - g or cx > box_max[b_root, 0] + g or cy < box_min[b_root, 1] - g
+            or cy > box_max[b_root, 1] + g or cz < box_min[b_root, 2] - g or cz > box_max[b_root, 2] + g):
+        return p1 - p0, -1
     if use_tree:
-        search_tree(cm.pts, i0, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.m_sph_root[ms],
-                    cm.box_min, cm.box_max, cm.box_child, cm.box_poly, cm.s_box_root[ss],
-                    cs.xf, cm.verts, cm.polys, cm.normals, cm.d_max[p], cs.best_d, cs.best_poly,
-                    cs.stack, cs.counters)
+        nt, nv, kmin, kmax = search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
+                                         box_min, box_max, box_child, box_poly, b_root,
+                                         xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack)
     else:
-        search_brute(cm.pts, i0, i1, cs.xf, cm.verts, cm.polys, cm.normals, q0, q1, cm.d_max[p],
-                     cs.best_d, cs.best_poly, cs.counters)
-    return i0, i1 - i0
+        nt, nv, kmin, kmax = search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1,
+                                          box_min[b_root, 0], box_min[b_root, 1], box_min[b_root, 2],
+                                          box_max[b_root, 0], box_max[b_root, 1], box_max[b_root, 2],
+                                          d_max, best_d, best_poly, bits)
+    counters[0] += nt
+    counters[1] += nv
+    counters[2] += 1
+    return kmin, kmax
 
 
 @njit(cache=True)
@@ -192,110 +248,175 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
 
     Per contact (point p of master body m below polygon j of slave body s, in the slave frame):
     depth d, normal n, d_dot = -v_rel.n with v_rel = R_s^T (p_dot - v_s) - w_s x p_s and
-    p_dot = v_m + R_m (w_m x r) (eq 17); F_normal eq 21; friction asperity_vec with anchor in the
+    p_dot = v_m + R_m (w_m x r) (eq 17); F_normal eq 21; friction asperity_3 with anchor in the
     slave frame; f = R_s (F_normal n + f_t) acts on m at r (T_m += r x R_m^T f) and -f on s at
     the same point (T_s += p_s x (-(F_normal n + f_t))), eq 19-20.
-    commit: store anchors, in-contact flags and per-pair counters (corrector); else anchors are
-    trial values (predictor). dt (s) is used for the slip dissipation rate.
+    Contacts of a pair are processed in ascending master point order (tree and brute force give
+    bitwise-identical results).
+    commit: store anchors, in-contact flags, contact lists and per-pair counters (corrector);
+    else anchors are trial values (predictor). dt (s) is used for the slip dissipation rate.
+    cs.counters accumulates the search counters (see CNT_*).
     Returns (energy J = normal + asperity spring, dissipated power W, max depth m, n_contacts).
     """
+    use_tree = cm.use_tree
+    m_body = cm.m_body
+    m_pt0 = cm.m_pt0
+    pts = cm.pts
+    pt_area = cm.pt_area
+    m_sph_root = cm.m_sph_root
+    sph_c = cm.sph_c
+    sph_r = cm.sph_r
+    sph_child = cm.sph_child
+    sph_pt = cm.sph_pt
+    s_body = cm.s_body
+    s_poly0 = cm.s_poly0
+    verts = cm.verts
+    polys = cm.polys
+    normals = cm.normals
+    poly_tag = cm.poly_tag
+    s_box_root = cm.s_box_root
+    box_min = cm.box_min
+    box_max = cm.box_max
+    box_child = cm.box_child
+    box_poly = cm.box_poly
+    pr_master = cm.pr_master
+    pr_slave = cm.pr_slave
+    pr_pp0 = cm.pr_pp0
+    k_p = cm.k_p
+    c_p = cm.c_p
+    s_p = cm.s_p
+    mu_p = cm.mu
+    k_a = cm.k_a
+    v_s = cm.v_s
+    d_max = cm.d_max
+    anchor = cs.anchor
+    in_contact = cs.in_contact
+    pair_contacts = cs.pair_contacts
+    pair_tag_contacts = cs.pair_tag_contacts
+    pair_force = cs.pair_force
+    pair_max_pen = cs.pair_max_pen
+    contact_pts = cs.contact_pts
+    counters = cs.counters
+    best_d = cs.best_d
+    best_poly = cs.best_poly
+    bits = cs.bits
+    stack = cs.stack
+    xf = cs.xf
     e_tot = 0.0; p_tot = 0.0; pen = 0.0; n_tot = 0
-    cs.counters[0] = 0; cs.counters[1] = 0
-    pc = cs.wv[0]; vt = cs.wv[1]; ft = cs.wv[2]; an = cs.wv[3]
-    npr = cm.pr_master.shape[0]
-    for p in range(npr):
-        ms = cm.pr_master[p]; ss = cm.pr_slave[p]
-        mb = cm.m_body[ms]; sb = cm.s_body[ss]
-        i0, m = search_pair(cm, cs, p, x, R, cm.use_tree)
-        xf = cs.xf
-        q0 = cm.pr_pp0[p]
-        kp = cm.k_p[p]; cp = cm.c_p[p]; sp = cm.s_p[p]; mu = cm.mu[p]; ka = cm.k_a[p]; vs = cm.v_s[p]
-        nc = 0; t0 = 0; t1 = 0; t2 = 0; fsx = 0.0; fsy = 0.0; fsz = 0.0; ppen = 0.0
-        for k in range(m):
-            slot = q0 + k
-            j = cs.best_poly[k]
-            if j < 0:
-                if commit:
-                    cs.in_contact[slot] = 0
-                    cs.anchor[slot, 0] = 0.0; cs.anchor[slot, 1] = 0.0; cs.anchor[slot, 2] = 0.0
-                continue
-            d = cs.best_d[k]
-            i = i0 + k
-            rx = cm.pts[i, 0]; ry = cm.pts[i, 1]; rz = cm.pts[i, 2]
-            psx, psy, psz = xf_point(xf, rx, ry, rz)
-            nx = cm.normals[j, 0]; ny = cm.normals[j, 1]; nz = cm.normals[j, 2]
-            # master point world velocity p_dot = v_m + R_m (w_m x r)
-            if mb >= 0:
-                cx = w[mb, 1] * rz - w[mb, 2] * ry
-                cy = w[mb, 2] * rx - w[mb, 0] * rz
-                cz = w[mb, 0] * ry - w[mb, 1] * rx
-                vx = v[mb, 0] + R[mb, 0, 0] * cx + R[mb, 0, 1] * cy + R[mb, 0, 2] * cz
-                vy = v[mb, 1] + R[mb, 1, 0] * cx + R[mb, 1, 1] * cy + R[mb, 1, 2] * cz
-                vz = v[mb, 2] + R[mb, 2, 0] * cx + R[mb, 2, 1] * cy + R[mb, 2, 2] * cz
-            else:
-                vx = 0.0; vy = 0.0; vz = 0.0
-            # relative velocity in the slave frame
-            if sb >= 0:
-                dx = vx - v[sb, 0]; dy = vy - v[sb, 1]; dz = vz - v[sb, 2]
-                ux = R[sb, 0, 0] * dx + R[sb, 1, 0] * dy + R[sb, 2, 0] * dz
-                uy = R[sb, 0, 1] * dx + R[sb, 1, 1] * dy + R[sb, 2, 1] * dz
-                uz = R[sb, 0, 2] * dx + R[sb, 1, 2] * dy + R[sb, 2, 2] * dz
-                ux -= w[sb, 1] * psz - w[sb, 2] * psy
-                uy -= w[sb, 2] * psx - w[sb, 0] * psz
-                uz -= w[sb, 0] * psy - w[sb, 1] * psx
-            else:
-                ux = vx; uy = vy; uz = vz
-            vn = ux * nx + uy * ny + uz * nz
-            A = cm.pt_area[i]
-            fn, en, pn = normal_force(A, kp, cp, sp, d, -vn)
-            # friction in the tangent plane at the projected contact point
-            pc[0] = psx + d * nx; pc[1] = psy + d * ny; pc[2] = psz + d * nz
-            vt[0] = ux - vn * nx; vt[1] = uy - vn * ny; vt[2] = uz - vn * nz
-            if cs.in_contact[slot] != 0:
-                an[0] = cs.anchor[slot, 0]; an[1] = cs.anchor[slot, 1]; an[2] = cs.anchor[slot, 2]
-            else:
-                an[0] = pc[0]; an[1] = pc[1]; an[2] = pc[2]
-            es, pf = asperity_vec(pc, vt, an, cm.normals[j], ka * A, mu * fn, vs, dt, ft, an)
-            if commit:
-                cs.anchor[slot, 0] = an[0]; cs.anchor[slot, 1] = an[1]; cs.anchor[slot, 2] = an[2]
-                cs.in_contact[slot] = 1
-            # total force on the master point, slave frame then world
-            gx = fn * nx + ft[0]; gy = fn * ny + ft[1]; gz = fn * nz + ft[2]
-            if sb >= 0:
-                fx = R[sb, 0, 0] * gx + R[sb, 0, 1] * gy + R[sb, 0, 2] * gz
-                fy = R[sb, 1, 0] * gx + R[sb, 1, 1] * gy + R[sb, 1, 2] * gz
-                fz = R[sb, 2, 0] * gx + R[sb, 2, 1] * gy + R[sb, 2, 2] * gz
-                F[sb, 0] -= fx; F[sb, 1] -= fy; F[sb, 2] -= fz
-                T[sb, 0] -= psy * gz - psz * gy
-                T[sb, 1] -= psz * gx - psx * gz
-                T[sb, 2] -= psx * gy - psy * gx
-            else:
-                fx = gx; fy = gy; fz = gz
-            if mb >= 0:
-                F[mb, 0] += fx; F[mb, 1] += fy; F[mb, 2] += fz
-                lx = R[mb, 0, 0] * fx + R[mb, 1, 0] * fy + R[mb, 2, 0] * fz
-                ly = R[mb, 0, 1] * fx + R[mb, 1, 1] * fy + R[mb, 2, 1] * fz
-                lz = R[mb, 0, 2] * fx + R[mb, 1, 2] * fy + R[mb, 2, 2] * fz
-                T[mb, 0] += ry * lz - rz * ly
-                T[mb, 1] += rz * lx - rx * lz
-                T[mb, 2] += rx * ly - ry * lx
-            e_tot += en + es; p_tot += pn + pf
-            nc += 1
-            tg = cm.poly_tag[j]
-            if tg == 0:
-                t0 += 1
-            elif tg == 1:
-                t1 += 1
-            elif tg == 2:
-                t2 += 1
-            fsx += fx; fsy += fy; fsz += fz
-            if d > ppen:
-                ppen = d
+    for p in range(pr_master.shape[0]):
+        ms = pr_master[p]; ss = pr_slave[p]
+        mb = m_body[ms]; sb = s_body[ss]
+        i0 = m_pt0[ms]
+        kmin, kmax = search_pair(x, R, mb, sb, i0, m_pt0[ms + 1], s_poly0[ss], s_poly0[ss + 1],
+                                 m_sph_root[ms], s_box_root[ss], d_max[p], use_tree,
+                                 pts, sph_c, sph_r, sph_child, sph_pt, box_min, box_max, box_child, box_poly,
+                                 verts, polys, normals, xf, best_d, best_poly, bits, stack, counters)
+        q0 = pr_pp0[p]
         if commit:
-            cs.pair_contacts[p] = nc
-            cs.pair_tag_contacts[p, 0] = t0; cs.pair_tag_contacts[p, 1] = t1; cs.pair_tag_contacts[p, 2] = t2
-            cs.pair_force[p, 0] = fsx; cs.pair_force[p, 1] = fsy; cs.pair_force[p, 2] = fsz
-            cs.pair_max_pen[p] = ppen
+            # release the points that left contact (their anchors restart at the next touch)
+            for c in range(pair_contacts[p]):
+                k = contact_pts[q0 + c]
+                if best_poly[k] < 0:
+                    slot = q0 + k
+                    in_contact[slot] = 0
+                    anchor[slot, 0] = 0.0; anchor[slot, 1] = 0.0; anchor[slot, 2] = 0.0
+        elif kmin > kmax:
+            continue
+        a00 = xf[0]; a01 = xf[1]; a02 = xf[2]; a10 = xf[3]; a11 = xf[4]; a12 = xf[5]
+        a20 = xf[6]; a21 = xf[7]; a22 = xf[8]; tx = xf[9]; ty = xf[10]; tz = xf[11]
+        kp = k_p[p]; cp = c_p[p]; sp = s_p[p]; mu = mu_p[p]; ka = k_a[p]; vs = v_s[p]
+        nc = 0; t0 = 0; t1 = 0; t2 = 0; fsx = 0.0; fsy = 0.0; fsz = 0.0; ppen = 0.0
+        for wi in range(kmin >> 6, (kmax >> 6) + 1):
+            word = bits[wi]
+            bits[wi] = np.uint64(0)
+            while word != np.uint64(0):
+                k = wi * 64 + np.int64(trailing_zeros(word))
+                word &= word - np.uint64(1)
+                j = best_poly[k]
+                d = best_d[k]
+                best_poly[k] = -1
+                best_d[k] = np.inf
+                slot = q0 + k
+                i = i0 + k
+                rx = pts[i, 0]; ry = pts[i, 1]; rz = pts[i, 2]
+                psx = a00 * rx + a01 * ry + a02 * rz + tx
+                psy = a10 * rx + a11 * ry + a12 * rz + ty
+                psz = a20 * rx + a21 * ry + a22 * rz + tz
+                nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
+                # master point world velocity p_dot = v_m + R_m (w_m x r)
+                if mb >= 0:
+                    cx = w[mb, 1] * rz - w[mb, 2] * ry
+                    cy = w[mb, 2] * rx - w[mb, 0] * rz
+                    cz = w[mb, 0] * ry - w[mb, 1] * rx
+                    vx = v[mb, 0] + R[mb, 0, 0] * cx + R[mb, 0, 1] * cy + R[mb, 0, 2] * cz
+                    vy = v[mb, 1] + R[mb, 1, 0] * cx + R[mb, 1, 1] * cy + R[mb, 1, 2] * cz
+                    vz = v[mb, 2] + R[mb, 2, 0] * cx + R[mb, 2, 1] * cy + R[mb, 2, 2] * cz
+                else:
+                    vx = 0.0; vy = 0.0; vz = 0.0
+                # relative velocity in the slave frame
+                if sb >= 0:
+                    dx = vx - v[sb, 0]; dy = vy - v[sb, 1]; dz = vz - v[sb, 2]
+                    ux = R[sb, 0, 0] * dx + R[sb, 1, 0] * dy + R[sb, 2, 0] * dz
+                    uy = R[sb, 0, 1] * dx + R[sb, 1, 1] * dy + R[sb, 2, 1] * dz
+                    uz = R[sb, 0, 2] * dx + R[sb, 1, 2] * dy + R[sb, 2, 2] * dz
+                    ux -= w[sb, 1] * psz - w[sb, 2] * psy
+                    uy -= w[sb, 2] * psx - w[sb, 0] * psz
+                    uz -= w[sb, 0] * psy - w[sb, 1] * psx
+                else:
+                    ux = vx; uy = vy; uz = vz
+                vn = ux * nx + uy * ny + uz * nz
+                A = pt_area[i]
+                fn, en, pn = normal_force(A, kp, cp, sp, d, -vn)
+                # friction in the tangent plane at the projected contact point
+                pcx = psx + d * nx; pcy = psy + d * ny; pcz = psz + d * nz
+                if in_contact[slot] != 0:
+                    ax = anchor[slot, 0]; ay = anchor[slot, 1]; az = anchor[slot, 2]
+                else:
+                    ax = pcx; ay = pcy; az = pcz
+                ftx, fty, ftz, ax, ay, az, es, pf = asperity_3(
+                    pcx, pcy, pcz, ux - vn * nx, uy - vn * ny, uz - vn * nz, ax, ay, az, nx, ny, nz,
+                    ka * A, mu * fn, vs, dt)
+                if commit:
+                    anchor[slot, 0] = ax; anchor[slot, 1] = ay; anchor[slot, 2] = az
+                    in_contact[slot] = 1
+                    contact_pts[q0 + nc] = k
+                # total force on the master point, slave frame then world
+                gx = fn * nx + ftx; gy = fn * ny + fty; gz = fn * nz + ftz
+                if sb >= 0:
+                    fx = R[sb, 0, 0] * gx + R[sb, 0, 1] * gy + R[sb, 0, 2] * gz
+                    fy = R[sb, 1, 0] * gx + R[sb, 1, 1] * gy + R[sb, 1, 2] * gz
+                    fz = R[sb, 2, 0] * gx + R[sb, 2, 1] * gy + R[sb, 2, 2] * gz
+                    F[sb, 0] -= fx; F[sb, 1] -= fy; F[sb, 2] -= fz
+                    T[sb, 0] -= psy * gz - psz * gy
+                    T[sb, 1] -= psz * gx - psx * gz
+                    T[sb, 2] -= psx * gy - psy * gx
+                else:
+                    fx = gx; fy = gy; fz = gz
+                if mb >= 0:
+                    F[mb, 0] += fx; F[mb, 1] += fy; F[mb, 2] += fz
+                    lx = R[mb, 0, 0] * fx + R[mb, 1, 0] * fy + R[mb, 2, 0] * fz
+                    ly = R[mb, 0, 1] * fx + R[mb, 1, 1] * fy + R[mb, 2, 1] * fz
+                    lz = R[mb, 0, 2] * fx + R[mb, 1, 2] * fy + R[mb, 2, 2] * fz
+                    T[mb, 0] += ry * lz - rz * ly
+                    T[mb, 1] += rz * lx - rx * lz
+                    T[mb, 2] += rx * ly - ry * lx
+                e_tot += en + es; p_tot += pn + pf
+                nc += 1
+                tg = poly_tag[j]
+                if tg == 0:
+                    t0 += 1
+                elif tg == 1:
+                    t1 += 1
+                elif tg == 2:
+                    t2 += 1
+                fsx += fx; fsy += fy; fsz += fz
+                if d > ppen:
+                    ppen = d
+        if commit:
+            pair_contacts[p] = nc
+            pair_tag_contacts[p, 0] = t0; pair_tag_contacts[p, 1] = t1; pair_tag_contacts[p, 2] = t2
+            pair_force[p, 0] = fsx; pair_force[p, 1] = fsy; pair_force[p, 2] = fsz
+            pair_max_pen[p] = ppen
         n_tot += nc
         if ppen > pen:
             pen = ppen
@@ -305,11 +426,19 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
 # ---------------------------------------------------------------- python helpers
 def find_contacts(cm, cs, pair, x, R, use_tree=None):
     """Contact set of one pair (for tests / diagnostics): dict of arrays
-    point (global index), poly, depth, normal (slave frame), position (projected, slave frame)."""
+    point (global index), poly, depth, normal (slave frame), position (projected, slave frame).
+    Runs the same search as contact_pass (adds to cs.counters, leaves the work arrays clean)."""
     ut = cm.use_tree if use_tree is None else bool(use_tree)
-    i0, m = search_pair(cm, cs, pair, np.asarray(x, float), np.asarray(R, float), ut)
+    ms = int(cm.pr_master[pair]); ss = int(cm.pr_slave[pair])
+    i0 = int(cm.m_pt0[ms]); m = int(cm.m_pt0[ms + 1]) - i0
+    search_pair(np.asarray(x, float), np.asarray(R, float), cm.m_body[ms], cm.s_body[ss], i0, i0 + m,
+                cm.s_poly0[ss], cm.s_poly0[ss + 1], cm.m_sph_root[ms], cm.s_box_root[ss], cm.d_max[pair], ut,
+                cm.pts, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.box_min, cm.box_max, cm.box_child,
+                cm.box_poly, cm.verts, cm.polys, cm.normals, cs.xf, cs.best_d, cs.best_poly, cs.bits, cs.stack,
+                cs.counters)
     k = np.nonzero(cs.best_poly[:m] >= 0)[0]
     j = cs.best_poly[k].copy(); d = cs.best_d[k].copy()
+    cs.best_poly[k] = -1; cs.best_d[k] = np.inf; cs.bits[:] = 0
     xf = cs.xf
     Rr = xf[:9].reshape(3, 3); t = xf[9:]
     ps = cm.pts[i0 + k] @ Rr.T + t

@@ -1,0 +1,143 @@
+"""The reference vehicle on the 12-post rig, written out as an ordinary scene.
+
+A scene file with a `rig:` section is expanded here into bodies, joints, elements, prescribed
+motions and a `contact:` section, from config/vehicle.yaml and config/rig.yaml (the data
+sheet's values, in SI). The result goes through the same validation as any scene.
+
+Frames: world = hull frame at the design position (hull CG at the origin), REP-103.
+"""
+import numpy as np
+
+from nposts_sim.paths import config_file, load_yaml
+from nposts_sim.scene.checks import Reader
+
+POSTS = ("L1", "L2", "L3", "L4", "L5", "L6", "R1", "R2", "R3", "R4", "R5", "R6")
+VARIANTS = ("contact", "bolted")
+
+
+def _data():
+    return load_yaml(config_file("vehicle.yaml")), load_yaml(config_file("rig.yaml"))
+
+
+def _arm_frame(theta):
+    d = np.array([-np.cos(theta), 0.0, -np.sin(theta)])   # pivot -> axle, trailing and down
+    y = np.array([0.0, 1.0, 0.0])
+    return d, np.column_stack([d, y, np.cross(d, y)])
+
+
+def expand_rig(section, source=None):
+    """`rig:` options -> scene dict (bodies, joints, elements, prescribed, contact)."""
+    r = Reader(section, "rig", source)
+    variant = r.string("variant", "contact", choices=VARIANTS)
+    pans = r.string("pans", "data_sheet", choices=("data_sheet", "flat"))
+    harness = r.boolean("harness", False)
+    veh, rig = _data()
+    jk = r.number("joint_stiffness", float(veh["joints"]["stiffness_N_per_m"]), positive=True)
+    damping_mode = r.string("damping_mode", "implicit", choices=("explicit", "implicit"))
+    c = veh["contact"]
+    n_circ = r.integer("contact_points_around", int(c["n_circ"]), lo=8, hi=100000)
+    n_width = r.integer("contact_points_across", int(c["n_width"]), lo=1, hi=1000)
+    search = r.string("contact_search", "tree", choices=("tree", "brute_force"))
+    kp_scale = r.number("contact_stiffness_scale", 1.0, positive=True)
+    spread = r.boolean("stiffness_spread", True)
+    lab = r.mapping("lab_twin", None)
+    r.done()
+    lab_k = lab_c = None
+    if lab is not None:
+        lab_k = lab.array("stiffness_factor", (12,))
+        lab_c = lab.array("damping_factor", (12,))
+        lab.done()
+
+    st, arm, pan = rig["stations"], rig["arm"], rig["pans"]
+    th0 = float(arm["rest_angle_rad"])
+    L = float(arm["length_m"])
+    d, R_arm = _arm_frame(th0)
+    deflection = float(c["deflection_m"])
+    bodies = [{"name": "hull", "mass": veh["hull"]["mass_kg"],
+               "inertia": veh["hull"]["inertia_kgm2"], "position": [0.0, 0.0, 0.0]}]
+    joints, elements, prescribed = [], [], []
+    masters, slaves, pairs = [], [], []
+    tb = veh["torsion_bar"]
+    tb_angle = np.radians(tb["angle_deg"]).tolist()
+    dm = veh["damping"]
+    fr = veh["friction"]
+    sp = veh["stops"]
+    for i, name in enumerate(POSTS):
+        k = i % 6
+        y = st["pivot_y_m"]["left" if i < 6 else "right"]
+        pivot = np.array([st["pivot_x_m"][k], y, st["pivot_z_m"]])
+        arm_cg = pivot + 0.5 * L * d
+        axle = pivot + L * d
+        arm_name, wheel_name, post_name = f"road_arm_{name}", f"wheel_{name}", f"post_{name}"
+        bodies.append({"name": arm_name, "mass": veh["road_arm"]["mass_kg"],
+                       "inertia": veh["road_arm"]["inertia_kgm2"], "position": arm_cg.tolist(),
+                       "rotation": R_arm.tolist()})
+        bodies.append({"name": wheel_name, "mass": veh["road_wheel"]["mass_kg"],
+                       "inertia": veh["road_wheel"]["inertia_kgm2"], "position": axle.tolist()})
+        pan_top = float(pan["contact_z_m"]) - (deflection if variant == "contact" else 0.0)
+        post_pos = [pan["centre_x_m"][k], pan["centre_y_m"]["left" if i < 6 else "right"], pan_top]
+        bodies.append({"name": post_name, "mass": veh["post"]["mass_kg"],
+                       "inertia": [1.0, 1.0, 1.0], "position": post_pos})
+        joints.append({"name": f"pivot_{name}", "type": "revolute", "body1": "hull",
+                       "body2": arm_name, "point": pivot.tolist(), "axis": [0, 1, 0],
+                       "stiffness": jk, "span": veh["joints"]["span_m"]})
+        joints.append({"name": f"axle_{name}", "type": "revolute", "body1": arm_name,
+                       "body2": wheel_name, "point": axle.tolist(), "axis": [0, 1, 0],
+                       "stiffness": jk, "span": veh["joints"]["span_m"]})
+        kf = tb["stiffness_factor"][i] if spread else 1.0
+        cf = 1.0
+        if lab_k is not None:
+            kf *= lab_k[i]
+            cf = lab_c[i]
+        elements.append({
+            "name": arm_name, "type": "rotational_spring", "body1": "hull", "body2": arm_name,
+            "axis": [0, -1, 0], "angle": th0, "reference": d.tolist(),
+            "torque": {"angle": tb_angle, "torque": [t * kf for t in tb["torque_Nm"]]},
+            "damping": {"rate": dm["rate_radps"], "moment": [mm * cf for mm in dm["moment_Nm"]]},
+            "damping_mode": damping_mode,
+            "friction": {"moment": fr["moment_Nm"], "stiffness": fr["moment_Nm"] / fr["stick_rad"],
+                         "slip_rate": fr["slip_rate_radps"]},
+            "stops": {"lower": np.radians(sp["jounce_deg"]), "upper": np.radians(sp["rebound_deg"]),
+                      "stiffness": sp["stiffness_Nm_per_rad"], "damping": sp["damping_Nms_per_rad"]}})
+        prescribed.append({"body": post_name, "axis": [0, 0, 1], "motion": {"type": "external"}})
+        if variant == "bolted":
+            # wheel centre held on a line along x through the post: the wheel may roll (x),
+            # as it does on a pan, but follows the post in y and z
+            joints.append({"name": f"bolt_{name}", "type": "point_on_line", "body1": post_name,
+                           "body2": wheel_name, "point": axle.tolist(), "axis": [1, 0, 0],
+                           "stiffness": jk})
+        else:
+            kind = pan["kinds"][k] if pans == "data_sheet" else "flat"
+            masters.append({"name": wheel_name, "body": wheel_name,
+                            "wheel": {"radius": rig["wheel"]["radius_m"],
+                                      "width": veh["road_wheel"]["width_m"],
+                                      "points_around": n_circ, "points_across": n_width}})
+            slaves.append({"name": f"pan_{name}", "body": post_name, "dishpan": kind})
+            pairs.append({"master": wheel_name, "slave": f"pan_{name}"})
+    if harness:
+        h = veh["harness"]
+        roof = [0.0, 0.0, h["roof_z_m"]]
+        ceiling = [0.0, 0.0, h["roof_z_m"] + 1.0]
+        bodies.append({"name": "lab_ceiling", "fixed": True, "position": ceiling})
+        elements.append({"name": "harness", "type": "truss", "body1": "hull", "point1": roof,
+                         "body2": "lab_ceiling", "point2": ceiling,
+                         "stiffness": h["stiffness_N_per_m"], "length": 1.0 + h["slack_m"],
+                         "tension_only": True})
+    scene = {"bodies": bodies, "joints": joints, "elements": elements, "prescribed": prescribed}
+    if masters:
+        scene["contact"] = {
+            "search": search, "masters": masters, "slaves": slaves,
+            "pairs": pairs, "defaults": {
+                "deflection": deflection, "damping_ratio": c["damping_ratio"],
+                "separation_damping": c["separation_damping"],
+                "friction_coefficient": c["friction_coefficient"], "stick": c["stick_m"],
+                "slip_speed": c["slip_speed_mps"], "stiffness_scale": kp_scale}}
+    return scene
+
+
+def post_names():
+    return [f"post_{p}" for p in POSTS]
+
+
+def arm_names():
+    return [f"road_arm_{p}" for p in POSTS]

@@ -1,0 +1,122 @@
+"""The scene's `contact:` section -> ContactModel / ContactState and its time-step terms.
+
+masters: wheel point sets on bodies; slaves: dishpan polygon surfaces on bodies (their frame:
+plate top at z = 0); pairs: which master touches which slave, with parameters derived from
+the data sheet's rules (wheel_pan_parameters) unless given.
+"""
+import numpy as np
+
+from nposts_sim.core import model as M
+from nposts_sim.core.contact import dishpan, make_contact, wheel_pan_parameters, wheel_points
+
+from .checks import Reader
+
+PAIR_KEYS = ("k_p", "c_p", "s_p", "mu", "k_a", "v_s", "d_max")
+
+
+def parse_contact(data, bodies, source=None):
+    r = Reader(data, "contact", source)
+    out = {"search": r.string("search", "tree", choices=("tree", "brute_force"))}
+    names = {b["name"] for b in bodies}
+
+    def body(rr):
+        n = rr.string("body")
+        if n not in names:
+            rr.fail("body", f"unknown body {n!r}")
+        return n
+
+    out["masters"] = []
+    for m in r.items("masters"):
+        w = m.mapping("wheel")
+        out["masters"].append({
+            "name": m.string("name"), "body": body(m), "radius": w.number("radius", positive=True),
+            "width": w.number("width", positive=True),
+            "n_circ": w.integer("points_around", lo=8, hi=1000000),
+            "n_width": w.integer("points_across", lo=1, hi=100000)})
+        w.done()
+        m.done()
+    out["slaves"] = []
+    for s in r.items("slaves"):
+        out["slaves"].append({"name": s.string("name"), "body": body(s),
+                              "dishpan": s.string("dishpan", choices=("stops", "flat"))})
+        s.done()
+    d = r.mapping("defaults", {})
+    out["defaults"] = {
+        "deflection": d.number("deflection", 0.010, positive=True),
+        "damping_ratio": d.number("damping_ratio", 0.10, nonneg=True),
+        "separation_damping": d.number("separation_damping", 0.2, nonneg=True, hi=1.0),
+        "friction_coefficient": d.number("friction_coefficient", 0.6, nonneg=True),
+        "stick": d.number("stick", 1e-3, positive=True),
+        "slip_speed": d.number("slip_speed", 0.5, positive=True),
+        "stiffness_scale": d.number("stiffness_scale", 1.0, positive=True)}
+    d.done()
+    mnames = [m["name"] for m in out["masters"]]
+    snames = [s["name"] for s in out["slaves"]]
+    out["pairs"] = []
+    for p in r.items("pairs"):
+        pm, ps = p.string("master"), p.string("slave")
+        if pm not in mnames:
+            p.fail("master", f"unknown master surface {pm!r}")
+        if ps not in snames:
+            p.fail("slave", f"unknown slave surface {ps!r}")
+        over = {k: p.number(k, positive=k not in ("mu", "c_p")) for k in PAIR_KEYS if p.has(k)}
+        out["pairs"].append({"master": mnames.index(pm), "slave": snames.index(ps), **over})
+        p.done()
+    r.done()
+    return out
+
+
+def build_contact(spec, B, limit, mobility, flags):
+    """Contact builder hook for scene.build.build()."""
+    c = parse_contact(spec["contact"], spec["bodies"], spec.get("source"))
+    on = "contact" in spec["effects"]
+    flags[M.EFF_CONTACT] = 1 if on and c["pairs"] else 0
+    friction = "contact_friction" in spec["effects"]
+    masters = []
+    for m in c["masters"]:
+        pts, area = wheel_points(m["radius"], m["width"], m["n_circ"], m["n_width"])
+        masters.append({"body": B.index[m["body"]], "points": pts, "area": area})
+    slaves = [{"body": B.index[s["body"]], "surface": dishpan(s["dishpan"])} for s in c["slaves"]]
+    dflt = c["defaults"]
+    pairs = []
+    info = []
+    for p in c["pairs"]:
+        m = c["masters"][p["master"]]
+        par = wheel_pan_parameters(n_circ=m["n_circ"], n_width=m["n_width"], radius=m["radius"],
+                                   width=m["width"], deflection=dflt["deflection"],
+                                   zeta=dflt["damping_ratio"], s_p=dflt["separation_damping"],
+                                   mu=dflt["friction_coefficient"], stick=dflt["stick"])
+        par["k_p"] *= dflt["stiffness_scale"]
+        par["v_s"] = dflt["slip_speed"]
+        for k in PAIR_KEYS:
+            if k in p:
+                par[k] = p[k]
+        if not friction:
+            par["mu"] = 0.0
+        pairs.append({"master": p["master"], "slave": p["slave"], **{k: par[k] for k in PAIR_KEYS}})
+        info.append(par)
+        if flags[M.EFF_CONTACT]:
+            _add_limit(limit, B, mobility, masters, slaves, pairs[-1], par, m)
+    cm, cs = make_contact(masters, slaves, pairs, use_tree=c["search"] == "tree")
+    return cm, cs, {"contact_pairs": info, "contact_spec": c}
+
+
+def _add_limit(limit, B, mobility, masters, slaves, pair, par, m):
+    """Normal penalty (k_p S0, c_p S0) along z at the wheel's bottom, asperity spring k_a S0
+    and Coulomb slope mu N / v_s tangentially (N = 2 x static load for dynamic loading)."""
+    bm = masters[pair["master"]]["body"]
+    r = np.array([0.0, 0.0, -m["radius"]])
+    W = mobility(bm, r)
+    n = np.array([0.0, 0.0, 1.0])
+    t = np.array([1.0, 0.0, 0.0])
+    lam_n = float(n @ W @ n)
+    lam_t = float(max(t @ W @ t, np.array([0, 1.0, 0]) @ W @ np.array([0, 1.0, 0])))
+    bm = bm if lam_n > 0 else -1
+    S0 = par["S0"] * 1.5   # patch grows under dynamic load
+    k_n = pair["k_p"] * S0
+    c_n = pair["c_p"] * S0
+    k_t = pair["k_a"] * S0
+    c_t = pair["mu"] * 2.0 * par["load"] / pair["v_s"]
+    name = f"contact {B.names[bm]!r}"
+    limit.add(bm, -1, name + " normal", k_n, c_n, lam_n, 0.0)
+    limit.add(bm, -1, name + " friction", k_t, c_t, lam_t, 0.0)
