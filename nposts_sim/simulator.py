@@ -31,6 +31,7 @@ class Result:
     energy_ratio: np.ndarray  # (n,)
     max_penetration: np.ndarray  # (n,) m
     max_joint_gap: np.ndarray    # (n,) m
+    contacts: np.ndarray         # (n,ncp,3) contact points per pair: all, on stops, on rails
     dt: float
     steps: int
     wall_time_s: float
@@ -70,17 +71,10 @@ class Simulator:
         self._initial = M.copy_state(b.state)
         cm, cs = b.extra["contact"]
         if cm is None:
-            try:
-                from nposts_sim.core.contact.kernel import empty_contact
-                cm, cs = empty_contact()
-            except ImportError:  # TEMP until empty_contact lands
-                from nposts_sim.core.contact.kernel import make_contact
-                from nposts_sim.core.contact.geometry import plate
-                cm, cs = make_contact([dict(body=-1, points=np.zeros((1, 3)), area=1.0)],
-                                      [dict(body=-1, surface=plate(0, 0, -1e3, 1, 1))],
-                                      [dict(master=0, slave=0, k_p=1, c_p=0, s_p=0.2, mu=0,
-                                            k_a=1, v_s=1, d_max=0.01)])
+            from nposts_sim.core.contact import empty_contact
+            cm, cs = empty_contact()
         self.cm, self.cs = cm, cs
+        self._ncp = len(cs.pair_contacts) if self.model.eff[M.EFF_CONTACT] else 0
         self._cs0 = type(cs)(*[a.copy() for a in cs])
         self._drive = scene_drive(b.motions)
         self.external_drive = external_drive
@@ -90,8 +84,12 @@ class Simulator:
         self.begin_energy()
 
     # -- set-up -------------------------------------------------------------------------
+    def _zero_external(self, t):
+        return np.zeros((len(t), len(self._drive.external), 3))
+
     def _init_prescribed(self):
-        row = self.drive_rows(np.array([self.t]))[0]
+        """Driven bodies start at s = 0 (external drives are at their neutral)."""
+        row = self._drive(np.array([self.t]), self._zero_external)[0]
         self.state.pr_s[:] = row
         s = self.state
         s.E[M.E_BAL0] = 0.0
@@ -123,11 +121,11 @@ class Simulator:
     # -- running ------------------------------------------------------------------------
     def _empty_rec(self):
         m = self.model
-        return empty_recording(0, len(m.mass), len(m.rs_b1), len(m.pr_body))
+        return empty_recording(0, len(m.mass), len(m.rs_b1), len(m.pr_body), self._ncp)
 
     def _probe(self):
         """Element potentials at the current state, nothing integrated or committed."""
-        drive = self.drive_rows(np.array([self.t, self.t]))
+        drive = np.repeat(self.state.pr_s[None], 2, axis=0)
         run_steps(self.model, self.state, self.cm, self.cs, drive, 0, 1, self._empty_rec(), True)
 
     def advance(self, nsteps, drive, rec=None, rec_every=1):
@@ -162,7 +160,7 @@ class Simulator:
         every = max(1, int(round(1.0 / (rate * dt))))
         nsteps = int(round(duration / dt))
         m = self.model
-        rec = empty_recording(nsteps // every, len(m.mass), len(m.rs_b1), len(m.pr_body))
+        rec = empty_recording(nsteps // every, len(m.mass), len(m.rs_b1), len(m.pr_body), self._ncp)
         chunk = max(every, int(CHUNK_S / dt) // every * every)
         t0 = time.perf_counter()
         done = 0
@@ -190,6 +188,7 @@ class Simulator:
                       rs_names=b.rs_names, rs=rec.rs[:k].copy(), pr_names=b.pr_names,
                       pr=rec.pr[:k].copy(), energy=energy, energy_ratio=rec.E[:k, M.NE].copy(),
                       max_penetration=rec.E[:k, M.NE + 1].copy(), max_joint_gap=rec.gap[:k].copy(),
+                      contacts=rec.cc[:k].copy(),
                       dt=self.dt, steps=steps, wall_time_s=wall)
 
     def _raise_instability(self):

@@ -45,16 +45,17 @@ Recording = namedtuple("Recording", [
     "pr",    # (nout,npr,4) s, s_dot, s_ddot, load force
     "E",     # (nout,NE+2) energies, ratio, max contact penetration
     "gap",   # (nout,) largest pin gap (m)
+    "cc",    # (nout,ncp,3) int64 contact points per contact pair: all, on stops, on rails
     "n",     # (1,) int64 records written
 ])
 
 
-def empty_recording(nout, nb, nrs, npr):
+def empty_recording(nout, nb, nrs, npr, ncp=0):
     return Recording(t=np.zeros(nout), x=np.zeros((nout, nb, 3)), R=np.zeros((nout, nb, 3, 3)),
                      v=np.zeros((nout, nb, 3)), w=np.zeros((nout, nb, 3)),
                      rs=np.zeros((nout, nrs, 4)), pr=np.zeros((nout, npr, 4)),
                      E=np.zeros((nout, NE + 2)), gap=np.zeros(nout),
-                     n=np.zeros(1, dtype=np.int64))
+                     cc=np.zeros((nout, ncp, 3), dtype=np.int64), n=np.zeros(1, dtype=np.int64))
 
 
 @njit(**JIT_INLINE)
@@ -89,7 +90,7 @@ def check_health(x, v, w, E, par):
 
 
 @njit(**JIT)
-def record(s, rec, pen):
+def record(s, cs, rec, pen):
     k = rec.n[0]
     if k >= rec.t.shape[0]:
         return
@@ -111,6 +112,10 @@ def record(s, rec, pen):
     for j in range(s.pin_gap.shape[0]):
         g = max(g, s.pin_gap[j])
     rec.gap[k] = g
+    for p in range(rec.cc.shape[1]):
+        rec.cc[k, p, 0] = cs.pair_contacts[p]
+        rec.cc[k, p, 1] = cs.pair_tag_contacts[p, 1]
+        rec.cc[k, p, 2] = cs.pair_tag_contacts[p, 2]
     rec.n[0] = k + 1
 
 
@@ -218,5 +223,5 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
             s.status[2] = body
             return k
         if (k + 1) % rec_every == 0:
-            record(s, rec, pen)
+            record(s, cs, rec, pen)
     return nsteps

@@ -123,7 +123,8 @@ def expand_rig(section, source=None):
                          "body2": "lab_ceiling", "point2": ceiling,
                          "stiffness": h["stiffness_N_per_m"], "length": 1.0 + h["slack_m"],
                          "tension_only": True})
-    scene = {"bodies": bodies, "joints": joints, "elements": elements, "prescribed": prescribed}
+    scene = {"bodies": bodies, "joints": joints, "elements": elements, "prescribed": prescribed,
+             "solver": {"output_rate": float(rig["sample_rate_hz"])}}
     if masters:
         scene["contact"] = {
             "search": search, "masters": masters, "slaves": slaves,

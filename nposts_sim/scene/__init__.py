@@ -13,7 +13,9 @@ def _expand(data, source):
         return data
     from nposts_sim.rig.vehicle import expand_rig
     out = expand_rig(data["rig"], source)
+    solver = dict(out.get("solver", {}), **(data.get("solver") or {}))
     out.update({k: v for k, v in data.items() if k != "rig"})
+    out["solver"] = solver
     out["rig"] = data["rig"]
     return out
 

@@ -98,7 +98,8 @@ def point_poly(px, py, pz, j, verts, polys, normals, d_max):
         return -1.0
     nv = 4 if polys[j, 3] >= 0 else 3
     for e in range(nv):
-        a = polys[j, e]; b = polys[j, (e + 1) % nv]
+        a = polys[j, e]
+        b = polys[j, e + 1] if e + 1 < nv else polys[j, 0]
         ex = verts[b, 0] - verts[a, 0]; ey = verts[b, 1] - verts[a, 1]; ez = verts[b, 2] - verts[a, 2]
         qx = px - verts[a, 0]; qy = py - verts[a, 1]; qz = pz - verts[a, 2]
         c = (ey * qz - ez * qy) * nx + (ez * qx - ex * qz) * ny + (ex * qy - ey * qx) * nz
@@ -120,7 +121,7 @@ def _claim(k, j, d, best_d, best_poly, bits):
         best_poly[k] = j
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, hi0, hi1, hi2, d_max,
                  best_d, best_poly, bits):
     """Reference search, master points p0..p1-1 x slave polygons q0..q1-1: every point inside
@@ -150,18 +151,21 @@ def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, 
     return ntest, 0, kmin, kmax
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                 box_min, box_max, box_child, box_poly, b_root,
                 xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack):
     """Simultaneous sphere-tree / box-tree descent; same claims as search_brute.
 
-    A (sphere, box) pair survives if the sphere centre lies in the box grown by
-    (radius + d_max + EPS); against a leaf box (one polygon) the sphere must also reach the
-    polygon's depth window: signed distance s of the centre from the plane with
-    -(d_max + r + EPS) <= s < r + EPS. The box is split while it is the larger node (or the
-    sphere is a leaf), otherwise the sphere; leaf-leaf pairs run the exact test.
-    Returns (n_tests, n_visits, kmin, kmax)."""
+    Tests on a popped (sphere s: centre c, radius r; box b) pair, c mapped to the slave frame:
+      inner box: c within r + d_max + EPS of the box (Euclidean distance to the box);
+      leaf box (polygon j, normal n): c within r + EPS of the box of the polygon's depth prism
+        (polygon swept by -d_max n: lo + min(0, -d_max n), hi + max(0, -d_max n)), and the signed
+        plane distance sd = (c - v0).n in [-(r + d_max + EPS), r + EPS).
+    A point can only be claimed by j if it lies in j's depth prism, so these tests never drop a
+    contact. Split rule: an inner box is split (sphere kept) unless the sphere is inner and larger
+    (r >= half the box's largest extent); against a leaf box the sphere is split; leaf-leaf pairs
+    run the exact test. Returns (n_tests, n_visits, kmin, kmax)."""
     a0 = xf[0]; a1 = xf[1]; a2 = xf[2]; a3 = xf[3]; a4 = xf[4]; a5 = xf[5]
     a6 = xf[6]; a7 = xf[7]; a8 = xf[8]; t0 = xf[9]; t1 = xf[10]; t2 = xf[11]
     nstack = stack.shape[0]
@@ -177,13 +181,35 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
         cy = a3 * qx + a4 * qy + a5 * qz + t1
         cz = a6 * qx + a7 * qy + a8 * qz + t2
         r = sph_r[s]
-        g = r + d_max + EPS
-        if (cx < box_min[b, 0] - g or cx > box_max[b, 0] + g or cy < box_min[b, 1] - g
-                or cy > box_max[b, 1] + g or cz < box_min[b, 2] - g or cz > box_max[b, 2] + g):
-            continue
+        lx = box_min[b, 0]; ly = box_min[b, 1]; lz = box_min[b, 2]
+        hx = box_max[b, 0]; hy = box_max[b, 1]; hz = box_max[b, 2]
         s_leaf = sph_child[s, 0] < 0
-        if box_child[b, 0] < 0:
+        b_leaf = box_child[b, 0] < 0
+        if b_leaf:
             j = box_poly[b]
+            nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
+            # depth prism box
+            if nx > 0.0:
+                lx -= d_max * nx
+            else:
+                hx -= d_max * nx
+            if ny > 0.0:
+                ly -= d_max * ny
+            else:
+                hy -= d_max * ny
+            if nz > 0.0:
+                lz -= d_max * nz
+            else:
+                hz -= d_max * nz
+            g = r + EPS
+        else:
+            g = r + d_max + EPS
+        ex = max(lx - cx, 0.0, cx - hx)
+        ey = max(ly - cy, 0.0, cy - hy)
+        ez = max(lz - cz, 0.0, cz - hz)
+        if ex * ex + ey * ey + ez * ez > g * g:
+            continue
+        if b_leaf:
             if s_leaf:
                 # leaf sphere centre == its point (bitwise), so (cx, cy, cz) is the transformed point
                 ntest += 1
@@ -197,17 +223,14 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                         kmax = k
                 continue
             v = polys[j, 0]
-            sd = ((cx - verts[v, 0]) * normals[j, 0] + (cy - verts[v, 1]) * normals[j, 1]
-                  + (cz - verts[v, 2]) * normals[j, 2])
-            if sd >= r + EPS or sd < -g:
+            sd = (cx - verts[v, 0]) * nx + (cy - verts[v, 1]) * ny + (cz - verts[v, 2]) * nz
+            if sd >= g or sd < -(g + d_max):
                 continue
             split_sphere = True
         elif s_leaf:
             split_sphere = False
         else:
-            half = 0.5 * max(box_max[b, 0] - box_min[b, 0], box_max[b, 1] - box_min[b, 1],
-                             box_max[b, 2] - box_min[b, 2])
-            split_sphere = r >= half
+            split_sphere = False
         if top + 2 > nstack:
             raise RuntimeError("contact search stack overflow")
         if split_sphere:

@@ -189,7 +189,7 @@ def empty_contact(use_tree=True):
 
 
 # ---------------------------------------------------------------- jitted
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _set_xform(xf, x, R, mb, sb):
     """xf = (R_s^T R_m row-major, R_s^T (x_m - x_s)); body -1 = world."""
     for i in range(3):
@@ -209,7 +209,7 @@ def _set_xform(xf, x, R, mb, sb):
         xf[9 + i] = acc
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def search_pair(x, R, mb, sb, p0, p1, q0, q1, s_root, b_root, d_max, use_tree,
                 pts, sph_c, sph_r, sph_child, sph_pt, box_min, box_max, box_child, box_poly,
                 verts, polys, normals, xf, best_d, best_poly, bits, stack, counters):

@@ -1,0 +1,100 @@
+"""Settling: the vehicle comes to rest on the posts under gravity before t = 0.
+
+Method (dynamic relaxation with velocity resets): the posts are held at neutral and the model
+runs with all its own effects; every `reset_every` seconds all body velocities are set to
+zero (which removes kinetic energy while keeping the forces), until the arms' rates stay below
+`rate_tol` over a full interval or `max_time` is reached. The settled state (bodies, friction
+anchors, contact state) is cached on disk keyed by a hash of the expanded scene, dt and the
+core's source, so every run of a scene reuses it instead of recomputing it.
+"""
+import hashlib
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from nposts_sim.core import model as M
+
+RESET_EVERY_S = 0.5
+MAX_TIME_S = 6.0
+RATE_TOL = 2e-3       # rad/s, largest arm rate accepted as at rest
+FINAL_S = 1.0         # free run after the last reset, must stay below RATE_TOL
+
+
+def cache_dir():
+    d = os.environ.get("NPOSTS_CACHE_DIR")
+    if d:
+        return Path(d)
+    repo = Path(__file__).resolve().parents[2]
+    if (repo / "setup.py").exists() and os.access(repo, os.W_OK):
+        return repo / ".cache" / "settled"
+    return Path.home() / ".cache" / "nposts_sim" / "settled"
+
+
+def _core_hash():
+    core = Path(__file__).resolve().parents[1] / "core"
+    h = hashlib.sha1()
+    for p in sorted(core.rglob("*.py")):
+        h.update(p.read_bytes())
+    return h.hexdigest()[:12]
+
+
+def scene_key(sim):
+    spec = {k: v for k, v in sim.spec.items() if k != "source"}
+    text = json.dumps(spec, sort_keys=True, default=lambda o: np.asarray(o).tolist())
+    h = hashlib.sha1((text + repr(sim.dt) + _core_hash()).encode()).hexdigest()[:16]
+    return f"{spec.get('name', 'scene')}-{h}"
+
+
+def settle(sim, hold_drive, use_cache=True):
+    """Bring sim to rest with the posts held; returns info dict. sim time is reset to 0."""
+    path = cache_dir() / f"{scene_key(sim)}.npz"
+    if use_cache and path.exists():
+        try:
+            _load(sim, path)
+            return {"cached": True, "path": str(path)}
+        except (OSError, ValueError, KeyError):
+            pass  # unreadable cache: recompute
+    dt = sim.dt
+    every = max(1, int(round(RESET_EVERY_S / dt)))
+    t = 0.0
+    rates = np.inf
+    while t < MAX_TIME_S:
+        sim.advance(every, hold_drive(every))
+        t += every * dt
+        rates = float(np.max(np.abs(sim.state.rs_out[:, 1]))) if len(sim.state.rs_out) else 0.0
+        sim.state.v[:] = 0.0
+        sim.state.w[:] = 0.0
+    nfinal = int(round(FINAL_S / dt))
+    sim.advance(nfinal, hold_drive(nfinal))
+    rates = float(np.max(np.abs(sim.state.rs_out[:, 1]))) if len(sim.state.rs_out) else 0.0
+    sim.state.t[0] = 0.0
+    sim.steps = 0
+    sim.begin_energy()
+    info = {"cached": False, "path": str(path), "settle_time_s": t + FINAL_S,
+            "final_max_arm_rate_radps": rates, "at_rest": rates < RATE_TOL}
+    if use_cache:
+        _save(sim, path)
+    return info
+
+
+def _save(sim, path):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    arrays = {f"s_{k}": v for k, v in sim.state._asdict().items()}
+    arrays.update({f"c_{k}": v for k, v in sim.cs._asdict().items()})
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez(tmp, **arrays)
+    os.replace(tmp, path)
+
+
+def _load(sim, path):
+    with np.load(path) as z:
+        for k, v in sim.state._asdict().items():
+            v[...] = z[f"s_{k}"]
+        for k, v in sim.cs._asdict().items():
+            v[...] = z[f"c_{k}"]
+    sim.steps = 0
+    sim.state.t[0] = 0.0
+    sim.state.status[:] = 0
+    sim.begin_energy()
