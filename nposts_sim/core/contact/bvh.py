@@ -3,9 +3,8 @@
 Build (numpy): an AABB tree over each slave surface's polygons and a bounding-sphere tree over
 each master surface's points, split in 2 recursively (median along the widest axis) down to one
 polygon / one point per leaf. Node arrays are flat and global over all surfaces; child = -1 at
-leaves. Search (Numba): simultaneous descent; a (sphere, box) pair survives if the sphere centre
-lies in the box grown by (sphere radius + d_max + EPS); leaf-leaf pairs run the exact test
-(details in search_tree).
+leaves. Search (Numba): simultaneous descent, pruning (sphere, box) pairs that cannot hold a
+point inside a polygon's depth prism; leaf-leaf pairs run the exact test (details in search_tree).
 Master points are mapped into the slave frame with xf = (Rrel (9, row-major), trel (3)):
 p_s = Rrel p + trel, Rrel = R_s^T R_m, trel = R_s^T (x_m - x_s).
 """
