@@ -1,0 +1,63 @@
+"""Run the test matrix (or a filter) in parallel over local cores, with a progress bar."""
+import json
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+from nposts_sim.core import SolverInstability
+
+_SESSION = {}
+
+
+def _one(scene, spec, out, storage, plot):
+    from nposts_sim.rig.runner import run_excitation
+    from nposts_sim.rig.session import RigSession
+    key = scene or "rig_default"
+    if key not in _SESSION:          # one settled session per worker process
+        _SESSION[key] = RigSession(scene)
+    try:
+        s = run_excitation(scene, spec, Path(out) / spec.name, storage=storage, plot=plot,
+                           session=_SESSION[key])
+    except SolverInstability as exc:
+        return {"run": spec.name, "stable": False, "fault": str(exc)}
+    return s
+
+
+def run_matrix(scene, runs, out, workers=2, storage="mcap", plot=True):
+    from tqdm import tqdm
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    workers = max(1, min(int(workers), os.cpu_count() or 1, len(runs)))
+    rows = []
+    bar = tqdm(total=len(runs), unit="run", disable=None)
+    if workers == 1:
+        for spec in runs:
+            rows.append(_one(scene, spec, out, storage, plot))
+            bar.update(1)
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            futs = [ex.submit(_one, scene, spec, out, storage, plot) for spec in runs]
+            for f in as_completed(futs):
+                rows.append(f.result())
+                bar.update(1)
+    bar.close()
+    order = {r.name: i for i, r in enumerate(runs)}
+    rows.sort(key=lambda r: order[r["run"]])
+    _write_table(out, rows)
+    return rows
+
+
+def _write_table(out, rows):
+    (out / "matrix.json").write_text(json.dumps(rows, indent=2))
+    posts = ["post_" + p for p in ("L1", "L2", "L3", "L4", "L5", "L6", "R1", "R2", "R3", "R4", "R5", "R6")]
+    lines = ["| run | stable | wall s | RTF | arm p-p (deg) L1..R6 | max excursion (deg) | "
+             "stop-contact samples | lift-offs |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if not r.get("stable"):
+            lines.append(f"| {r['run']} | **no** | | | {r.get('fault', '')} | | | |")
+            continue
+        pp = " ".join(f"{r['arm_peak_to_peak_deg'][p]:.2f}" for p in posts)
+        ex = max(r["arm_max_excursion_deg"].values())
+        lines.append(f"| {r['run']} | yes | {r['wall_time_s']:.1f} | {r['rtf']:.2f} | {pp} | "
+                     f"{ex:.2f} | {sum(r['stop_contact_samples'])} | {sum(r['lift_offs'])} |")
+    (out / "matrix.md").write_text("\n".join(lines) + "\n")
