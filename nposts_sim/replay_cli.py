@@ -207,7 +207,8 @@ def replay(bag, scene=None, drive="commands", mapping=None, run=None, session=No
             "analysis": analysis}
 
 
-def print_overall(report, meta, out=sys.stdout):
+def print_overall(report, meta, out=None):
+    out = out or sys.stdout
     from nposts_sim.compare.metrics import METRIC_KEYS
     print(f"replay of {meta['bag']} on {meta['scene']} (drive: {meta['drive']}, "
           f"excitation from {meta['excitation from']}), RTF {meta['RTF']}", file=out)

@@ -59,7 +59,7 @@ class Simulator:
     """sim = Simulator(scene); res = sim.run(duration, output_rate)."""
 
     def __init__(self, scene, dt=None, force_dt=None, external_drive=None, contact_builder=None):
-        spec = scene if isinstance(scene, dict) and "effects" in scene else load_scene(scene)
+        spec = scene if isinstance(scene, dict) and scene.get("_parsed") else load_scene(scene)
         self.spec = spec
         if contact_builder is None and spec.get("contact"):
             from nposts_sim.scene.contact import build_contact
@@ -90,7 +90,13 @@ class Simulator:
     def _init_prescribed(self):
         """Driven bodies start at s = 0 (external drives are at their neutral)."""
         row = self._drive(np.array([self.t]), self._zero_external)[0]
-        self.state.pr_s[:] = row
+        s = self.state
+        s.pr_s[:] = row
+        m = self.model
+        for p, b in enumerate(m.pr_body):     # driven bodies start on their motion
+            s.x[b] = m.pr_base[p] + row[p, 0] * m.pr_axis[p]
+            s.v[b] = row[p, 1] * m.pr_axis[p]
+            s.w[b] = 0.0
         s = self.state
         s.E[M.E_BAL0] = 0.0
         s.E[M.E_REF] = 0.0
@@ -150,7 +156,10 @@ class Simulator:
         s.E[M.E_GRAV] = gravity_energy(m.mass, m.gravity, s.x)
         s.E[M.E_DISS] = 0.0
         s.E[M.E_WORK] = 0.0
+        s.P[1, 0] = 0.0          # the next predictor starts the power integrals afresh
         s.E[M.E_REF] = 0.0
+        # floor of the energy reference: 1e-6 of the energy of lifting the whole model by 1 m
+        s.E[M.E_FLOOR] = 1e-6 * float(np.sum(m.mass)) * max(float(np.linalg.norm(m.gravity)), 1.0)
         s.E[M.E_BAL0] = balance(s.E)
 
     def run(self, duration, output_rate=None, progress=None):

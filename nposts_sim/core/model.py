@@ -19,10 +19,10 @@ PAR_DT, PAR_ENERGY_BOUND, PAR_VMAX, PAR_WMAX = range(4)
 NPAR = 4
 
 # energy slots (State.E)
-E_KIN, E_GRAV, E_SPRING, E_CONTACT, E_DISS, E_WORK, E_REF, E_BAL0 = range(8)
-NE = 8
+E_KIN, E_GRAV, E_SPRING, E_CONTACT, E_DISS, E_WORK, E_REF, E_BAL0, E_FLOOR = range(9)
+NE = 9
 ENERGY_NAMES = ("kinetic", "gravity", "spring", "contact", "dissipated", "external_work",
-                "reference", "balance0")
+                "reference", "balance0", "floor")
 
 Model = namedtuple("Model", [
     # bodies

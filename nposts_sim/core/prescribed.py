@@ -16,7 +16,7 @@ def apply_prescribed(pr_body, pr_axis, pr_base, mass, g, drive, kf, ke,
 
     Returns the actuator power at the time the pass's forces were evaluated (row kf: the
     step start in the predictor, the step end in the corrector)."""
-    power = 0.0
+    power = actuator_power(pr_body, pr_axis, mass, drive, kf, F)
     for p in range(pr_body.shape[0]):
         b = pr_body[p]
         sp = drive[ke, p, 0]
@@ -24,7 +24,6 @@ def apply_prescribed(pr_body, pr_axis, pr_base, mass, g, drive, kf, ke,
         sa = drive[ke, p, 2]
         fa = F[b, 0] * pr_axis[p, 0] + F[b, 1] * pr_axis[p, 1] + F[b, 2] * pr_axis[p, 2]
         fg = mass[b] * (g[0] * pr_axis[p, 0] + g[1] * pr_axis[p, 1] + g[2] * pr_axis[p, 2])
-        power += (mass[b] * drive[kf, p, 2] - fa) * drive[kf, p, 1]
         for i in range(3):
             x[b, i] = pr_base[p, i] + sp * pr_axis[p, i]
             v[b, i] = sv * pr_axis[p, i]
@@ -37,4 +36,15 @@ def apply_prescribed(pr_body, pr_axis, pr_base, mass, g, drive, kf, ke,
             pr_s[p, 1] = sv
             pr_s[p, 2] = sa
             pr_f[p] = -(fa - fg)
+    return power
+
+
+@njit(**JIT_INLINE)
+def actuator_power(pr_body, pr_axis, mass, drive, kf, F):
+    """Power the actuators put in: (m s'' - F.axis) s' with the forces F of this pass."""
+    power = 0.0
+    for p in range(pr_body.shape[0]):
+        b = pr_body[p]
+        fa = F[b, 0] * pr_axis[p, 0] + F[b, 1] * pr_axis[p, 1] + F[b, 2] * pr_axis[p, 2]
+        power += (mass[b] * drive[kf, p, 2] - fa) * drive[kf, p, 1]
     return power

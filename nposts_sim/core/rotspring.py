@@ -140,6 +140,14 @@ def rotdamper_forces(b1s, b2s, a1, u1, u2, th0, dx, dy, dn, implicit, lo, hi, sk
                 h = dt
                 delta = h * (alpha + mn * inv_ie) / (1.0 + h * c * inv_ie)
                 md = mn - c * delta
+                if md * rate > 0.0:
+                    # a damper may push along the current motion only while the relative
+                    # rotation is inside the table's first (stiction-like) segment, and by no
+                    # more than that segment's moment; elsewhere it must only dissipate
+                    if dn[e] >= 2 and abs(rate) <= dx[e, 1]:
+                        md = max(-dy[e, 1], min(dy[e, 1], md))
+                    else:
+                        md = 0.0
         if past == 1 and spring + md > 0.0:     # a stop never pulls
             md = -spring
         elif past == -1 and spring + md < 0.0:

@@ -19,7 +19,7 @@ from numba import njit
 
 from .config import JIT, JIT_INLINE
 from .contact.kernel import contact_pass
-from .energy import energy_ratio, update_energy
+from .energy import energy_ratio, state_energy, update_energy
 from .gravity import gravity_forces
 from .integrate import integrate_pass, save_last
 from .joints import pin_forces
@@ -201,9 +201,12 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
                     m.rs_b1, m.rs_b2, m.rs_a1, m.rs_u1, m.rs_u2, m.rs_th0, m.rs_dx, m.rs_dy,
                     m.rs_dn, m.rs_dimp, m.rs_lo, m.rs_hi, m.rs_sk, m.rs_sc, damping, stops, free,
                     inv_inertia, inertia, dt, R, w, T, s.rs_out, commit)
-            if corrector:
+            if not corrector or probe:
+                # energy bookkeeping at the state the predictor's forces see: the step-start
+                # state, i.e. the previous step's end state (every term one and the same state)
                 E[E_SPRING] = espring
                 E[E_CONTACT] = econtact
+                state_energy(mass, inertia, rigid, g, x, v, w, E)
             if probe:
                 clear_forces(F, T)
                 return 0
@@ -212,10 +215,9 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
             pw = apply_prescribed(m.pr_body, m.pr_axis, m.pr_base, mass, g, drive,
                                   k + ci, k + 1, x, v, a0, R, Rl, w, F, s.pr_s, s.pr_f,
                                   corrector)                               # 2b.iv
-            P[ci, 0] = pdiss
-            P[ci, 1] = pw
+            if not corrector:
+                update_energy(E, P, pdiss, pw, dt)
         s.t[0] += dt
-        update_energy(mass, inertia, rigid, g, x, v, w, E, P, dt)
         code, body = check_health(x, v, w, E, par)
         if code != OK:
             s.status[0] = code

@@ -170,8 +170,8 @@ def main(argv=None):
             print(f"{name}: {exc}; retrying with dt = 1/({RATE_HZ:g} x {RETRY_SUBSTEPS}) s",
                   flush=True)
             if fine is None:
-                fine = RigSession(SCENE, sample_rate_hz=RATE_HZ, dt=1.0 / (RATE_HZ * RETRY_SUBSTEPS),
-                                  force_dt=True)
+                fine = RigSession(SCENE, sample_rate_hz=RATE_HZ,
+                                  dt=1.0 / (RATE_HZ * RETRY_SUBSTEPS))
             try:
                 info = make_lab_bag(run, a.out, storage, session=fine, bag_name=name)
             except SolverInstability as exc2:

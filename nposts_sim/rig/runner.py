@@ -91,9 +91,9 @@ def run_excitation(scene, run, out_dir, storage="mcap", plot=True, bag=True, pro
     out.mkdir(parents=True, exist_ok=True)
     spec = resolve_run(run) if isinstance(run, str) else run
     t0 = time.perf_counter()
-    sess = session or RigSession(scene)
-    setup_s = time.perf_counter() - t0
     try:
+        sess = session or RigSession(scene)      # settling may already be unstable
+        setup_s = time.perf_counter() - t0
         res = simulate(sess, spec, progress=progress)
     except SolverInstability as exc:
         summary = {"run": spec.name, "stable": False, "fault": str(exc), "fault_time_s": exc.time_s,

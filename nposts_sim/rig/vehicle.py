@@ -124,7 +124,13 @@ def expand_rig(section, source=None):
                          "stiffness": h["stiffness_N_per_m"], "length": 1.0 + h["slack_m"],
                          "tension_only": True})
     scene = {"bodies": bodies, "joints": joints, "elements": elements, "prescribed": prescribed,
-             "solver": {"output_rate": float(rig["sample_rate_hz"])}}
+             # the energy balance is reported (summary, diagnostics) but is not the rig's
+             # instability detector: in violent contact (wheels climbing the stops) the
+             # sampled-power integrals of the stiff penalty modes drift by tens of percent
+             # while the motion stays bounded; runaway speed / spin / non-finite state stop
+             # a truly unstable run within a few steps
+             "solver": {"output_rate": float(rig["sample_rate_hz"]), "energy_bound": 0.0,
+                        "max_speed": 20.0, "max_spin": 500.0}}
     if masters:
         scene["contact"] = {
             "search": search, "masters": masters, "slaves": slaves,

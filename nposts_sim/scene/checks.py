@@ -82,7 +82,7 @@ class Reader:
             self.fail(key, f"must be one of {', '.join(choices)}; got {v!r}")
         return v
 
-    def array(self, key, shape=None, default=..., unit=False, min_len=None):
+    def array(self, key, shape=None, default=..., unit=False, min_len=None, limit=None):
         v = self.raw(key, default)
         if v is default and default is not ...:
             return None if default is None else np.array(default, dtype=float)
@@ -99,6 +99,8 @@ class Reader:
             self.fail(key, f"expected a list of at least {min_len} numbers")
         if not np.all(np.isfinite(a)):
             self.fail(key, "contains a non-finite value")
+        if limit is not None and np.max(np.abs(a)) > limit:
+            self.fail(key, f"values beyond +-{limit:g} are not physical here (got {np.max(np.abs(a)):g})")
         if unit:
             n = np.linalg.norm(a)
             if n < 1e-12:

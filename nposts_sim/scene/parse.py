@@ -11,6 +11,9 @@ from .errors import SceneError
 JOINT_TYPES = ("spherical", "revolute", "cylindrical", "prismatic", "fixed", "point_on_line")
 ELEMENT_TYPES = ("truss", "rotational_spring")
 MOTION_TYPES = ("fixed", "harmonic", "ramp", "table", "external")
+MAX_COORD = 1e6     # m: a scene larger than 1000 km is an input error, not a model
+MAX_SPEED = 1e4     # m/s
+MAX_SPIN = 1e5      # rad/s
 EFFECTS = ("gravity", "joints", "trusses", "rotational_springs", "damping", "friction", "stops",
            "contact", "contact_friction")
 
@@ -35,7 +38,10 @@ def _rotation(r, key):
 
 def _inertia(r, key):
     v = r.raw(key)
-    a = np.array(v, dtype=float) if not isinstance(v, dict) else None
+    try:
+        a = np.array(v, dtype=float) if not isinstance(v, (dict, str, bool)) else None
+    except (TypeError, ValueError):
+        a = None
     if a is None or a.shape not in ((3,), (3, 3)):
         r.fail(key, "expected [Ixx, Iyy, Izz] (principal) or a 3x3 matrix")
     I = np.diag(a) if a.shape == (3,) else a
@@ -74,16 +80,17 @@ def _body(r, i):
     b = {"name": r.string("name")}
     b["fixed"] = r.boolean("fixed", False)
     b["kind"] = r.string("kind", "rigid", choices=("rigid", "point"))
-    b["position"] = r.array("position", (3,), default=[0.0, 0.0, 0.0])
+    b["position"] = r.array("position", (3,), default=[0.0, 0.0, 0.0], limit=MAX_COORD)
     b["rotation"] = _rotation(r, "rotation")
-    b["velocity"] = r.array("velocity", (3,), default=[0.0, 0.0, 0.0])
-    b["angular_velocity"] = r.array("angular_velocity", (3,), default=[0.0, 0.0, 0.0])
+    b["velocity"] = r.array("velocity", (3,), default=[0.0, 0.0, 0.0], limit=MAX_SPEED)
+    b["angular_velocity"] = r.array("angular_velocity", (3,), default=[0.0, 0.0, 0.0],
+                                    limit=MAX_SPIN)
     if b["fixed"]:
         b["mass"] = r.number("mass", 1.0, positive=True)
         b["inertia"] = _inertia(r, "inertia") if r.has("inertia") else np.eye(3)
         r.raw("inertia", None)
     else:
-        b["mass"] = r.number("mass", positive=True)
+        b["mass"] = r.number("mass", positive=True, hi=1e12)
         if b["kind"] == "rigid":
             b["inertia"] = _inertia(r, "inertia")
         else:
@@ -99,7 +106,7 @@ def _joint(r, bodies):
         j[k] = _ref(r, k, bodies)
     if j["body1"] == j["body2"]:
         r.fail("body2", "a joint must connect two different bodies")
-    j["point"] = r.array("point", (3,))
+    j["point"] = r.array("point", (3,), limit=MAX_COORD)
     j["axis"] = r.array("axis", (3,), default=[0.0, 0.0, 1.0], unit=True)
     j["stiffness"] = r.number("stiffness", 1e8, positive=True)
     j["damping"] = r.number("damping", None, nonneg=True) if r.has("damping") else None
@@ -119,8 +126,8 @@ def _ref(r, key, names):
 def _truss(r, e, bodies):
     for k in ("body1", "body2"):
         e[k] = _ref(r, k, bodies)
-    e["point1"] = r.array("point1", (3,))
-    e["point2"] = r.array("point2", (3,))
+    e["point1"] = r.array("point1", (3,), limit=MAX_COORD)
+    e["point2"] = r.array("point2", (3,), limit=MAX_COORD)
     e["stiffness"] = r.number("stiffness", nonneg=True)
     e["damping"] = r.number("damping", 0.0, nonneg=True)
     e["length"] = r.number("length", None, nonneg=True) if r.has("length") else None
@@ -223,7 +230,7 @@ def parse_scene(data, source=None, extra_sections=()):
     """Validate a scene mapping. extra_sections: top-level keys handled by other parsers
     (e.g. 'contact', 'rig'); they are passed through untouched."""
     r = Reader(data, "", source)
-    scene = {"name": r.string("name", "scene"), "source": source}
+    scene = {"name": r.string("name", "scene"), "source": source, "_parsed": True}
     scene["gravity"] = r.array("gravity", (3,), default=[0.0, 0.0, -9.81])
     scene["bodies"] = [_body(b, i) for i, b in enumerate(r.items("bodies"))]
     if not scene["bodies"]:

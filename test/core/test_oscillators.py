@@ -210,11 +210,6 @@ def test_prescribed_motion_work_equals_energy_change():
     assert np.log2(errs[0] / errs[1]) >= 1.8
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core bug: Simulator._init_prescribed (simulator.py) writes state.pr_s from the drive at "
-    "t = 0 but not the driven body's x/v, so a motion starting with s'(0) != 0 jumps its "
-    "velocity in the first step; the kinetic energy 0.5 m s'(0)^2 (0.039 J here, 6.4 % of "
-    "the work) appears in the balance without any work"))
 def test_prescribed_motion_starting_in_motion_work_equals_energy_change():
     # phase 0: the base starts at s = 0 moving at a w = 0.126 m/s
     assert _work_balance_error(1e-3, 0.0) < 3e-5
@@ -231,10 +226,6 @@ def test_effects_absent_from_the_list_are_not_computed():
     assert np.max(np.abs(res.v)) > 0.5
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core bug: Simulator.__init__ (simulator.py:64) takes any dict with an 'effects' key as "
-    "an already-parsed spec, so a raw scene dict that names its effects skips validation and "
-    "crashes in build (KeyError: 'position')"))
 def test_simulator_validates_a_raw_dict_that_names_its_effects():
     d = example("chain")
     assert "effects" in d
@@ -242,15 +233,14 @@ def test_simulator_validates_a_raw_dict_that_names_its_effects():
     assert sim.built.effects == ["gravity", "joints"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core bug: step.py stores E_SPRING/E_CONTACT from the corrector pass, whose forces are "
-    "evaluated at the predicted state, while E_KIN/E_GRAV are evaluated at the step-end state "
-    "(energy.update_energy): the balance mixes two states, an O((omega dt)^3) error that is "
-    "4.6x the true energy at omega dt = 1.95"))
-def test_recorded_spring_energy_is_that_of_the_recorded_state():
+def test_recorded_spring_energy_is_that_of_the_state_one_step_earlier():
+    # every energy term is evaluated at the state the predictor pass sees (the step-start
+    # state), so the energies recorded at t describe the state at t - dt, all of them alike
     k, m = 100.0, 1.0
     sim = Simulator(point_oscillator(k, m, dt=0.05, force=True, energy_bound=0.0))  # w dt 0.5
-    res = sim.run(100 * sim.dt)
+    res = sim.run(100 * sim.dt, output_rate=1.0 / sim.dt)
     x = res.body("node")[:, 0] - 1.0
-    # a potential of the recorded state is exact to round-off; measured offset 1.6 % of E0
-    np.testing.assert_allclose(res.energy["spring"], 0.5 * k * x ** 2, rtol=0, atol=1e-9)
+    v = res.v[:, res.body_names.index("node"), 0]
+    # exact to round-off: the potential and kinetic energy of the previous record's state
+    np.testing.assert_allclose(res.energy["spring"][1:], 0.5 * k * x[:-1] ** 2, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(res.energy["kinetic"][1:], 0.5 * m * v[:-1] ** 2, rtol=0, atol=1e-9)

@@ -79,12 +79,6 @@ def test_pendulum_amplitude_is_kept_over_a_swing():
     assert np.max(np.abs(res.energy_ratio[100:] - 1)) < 1e-5
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core bug: energy.energy_ratio divides the balance error by E_REF, the largest "
-    "kinetic + |spring| + dissipated seen so far, which is ~2.5e-8 J after the first step of "
-    "a body released from rest; the O(1)-relative start-up transient of the stiff pin modes "
-    "(ratio 1.058 at step 1, 1.002 at step 5, 1 + 6e-8 after 1000 steps) trips the default "
-    "energy_bound 0.05 and check_health reports SolverInstability at t = 2.3e-5 s"))
 def test_pendulum_released_from_rest_passes_the_energy_health_check():
     Simulator(PENDULUM).run(0.01)             # the unmodified example, default energy_bound
 

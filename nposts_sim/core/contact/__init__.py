@@ -2,8 +2,9 @@
 from .friction import asperity_1d, asperity_3, asperity_vec
 from .geometry import (N_TAGS, TAG_PLATE, TAG_RAIL, TAG_STOP, PolySurface, cylinder_stop, dishpan,
                        make_surface, merge, plate, side_rail, wheel_points)
-from .kernel import (CNT_SEARCHES, CNT_TESTS, CNT_VISITS, ContactModel, ContactState, build_contact_model,
-                     contact_pass, empty_contact, find_contacts, init_contact_state, make_contact)
+from .kernel import (CAND_CAP, CNT_CAND, CNT_FULL, CNT_OVERFLOW, CNT_SEARCHES, CNT_TESTS, CNT_VISITS, SKIN,
+                     ContactModel, ContactState, build_contact_model, candidates, contact_pass, empty_contact,
+                     find_contacts, init_contact_state, make_contact)
 from .normal import normal_force
 from .params import STATIC_WHEEL_LOAD, wheel_pan_parameters
 from .timestep import contact_dt_limit

@@ -7,6 +7,12 @@ leaves. Search (Numba): simultaneous descent, pruning (sphere, box) pairs that c
 point inside a polygon's depth prism; leaf-leaf pairs run the exact test (details in search_tree).
 Master points are mapped into the slave frame with xf = (Rrel (9, row-major), trel (3)):
 p_s = Rrel p + trel, Rrel = R_s^T R_m, trel = R_s^T (x_m - x_s).
+
+Skin (candidate) mode, skin > 0 (see kernel: temporal coherence): the same searches run with
+every pruning margin grown by skin and, at the leaf level, the candidate test point_poly_skin;
+each (point, polygon) pair passing it is appended to a candidate buffer, and the exact claims
+are made in the same pass (the exact test is a sub-test of the candidate test, computed with the
+same float expressions). skin = 0 is the plain exact search (bitwise the same pruning as before).
 """
 import numpy as np
 from numba import njit
@@ -76,8 +82,8 @@ def build_sphere_tree(pts, node0, pt0):
 # locals once. Results go to best_d / best_poly / bits, indexed by k = master point - p0:
 #   best_poly[k] = -1 and best_d[k] = inf for every k not claimed (the caller must restore this
 #   after reading a claim, see kernel._take); bits[k >> 6] bit (k & 63) marks the claimed k.
-# Each kernel returns its counts and the claimed range (n_tests, n_visits, kmin, kmax)
-# (kmin > kmax: nothing claimed).
+# Each kernel returns its counts and the claimed range (n_tests, n_visits, kmin, kmax, n_cand)
+# (kmin > kmax: nothing claimed; n_cand: candidates found, 0 unless skin > 0).
 @njit(cache=True, inline="always")
 def xf_point(xf, px, py, pz):
     """p_s = Rrel p + trel (xf: 9 row-major + 3)."""
@@ -108,6 +114,55 @@ def point_poly(px, py, pz, j, verts, polys, normals, d_max):
 
 
 @njit(cache=True, inline="always")
+def point_poly_skin(px, py, pz, j, verts, polys, normals, d_max, skin):
+    """Candidate test (skin > 0): True if p lies in polygon j's depth prism inflated by skin,
+    i.e. depth d in (-skin, d_max + skin] and every edge test cross(b-a, p-a).n >= -skin |b-a|
+    (within skin of each edge plane: |n x (b-a)| <= |b-a|). Every point within skin of the exact
+    prism passes. Returns (candidate, d_exact): d_exact is bitwise point_poly's result (depth if
+    the exact test passes, else -1), computed with the same expressions."""
+    nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
+    i0 = polys[j, 0]
+    d = -((px - verts[i0, 0]) * nx + (py - verts[i0, 1]) * ny + (pz - verts[i0, 2]) * nz)
+    if not (d > -skin and d <= d_max + skin):
+        return False, -1.0
+    exact = d > 0.0 and d <= d_max
+    s2 = skin * skin
+    nv = 4 if polys[j, 3] >= 0 else 3
+    for e in range(nv):
+        a = polys[j, e]
+        b = polys[j, e + 1] if e + 1 < nv else polys[j, 0]
+        ex = verts[b, 0] - verts[a, 0]; ey = verts[b, 1] - verts[a, 1]; ez = verts[b, 2] - verts[a, 2]
+        qx = px - verts[a, 0]; qy = py - verts[a, 1]; qz = pz - verts[a, 2]
+        c = (ey * qz - ez * qy) * nx + (ez * qx - ex * qz) * ny + (ex * qy - ey * qx) * nz
+        if c < 0.0:
+            exact = False
+            if c * c > s2 * (ex * ex + ey * ey + ez * ez):
+                return False, -1.0
+    return True, (d if exact else -1.0)
+
+
+@njit(cache=True, inline="always")
+def _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max):
+    """Squared distance of p to the box [l, h] swept by -d_max n (a polygon's depth prism box)."""
+    if nx > 0.0:
+        lx -= d_max * nx
+    else:
+        hx -= d_max * nx
+    if ny > 0.0:
+        ly -= d_max * ny
+    else:
+        hy -= d_max * ny
+    if nz > 0.0:
+        lz -= d_max * nz
+    else:
+        hz -= d_max * nz
+    ex = max(lx - px, 0.0, px - hx)
+    ey = max(ly - py, 0.0, py - hy)
+    ez = max(lz - pz, 0.0, pz - hz)
+    return ex * ex + ey * ey + ez * ez
+
+
+@njit(cache=True, inline="always")
 def _claim(k, j, d, best_d, best_poly, bits):
     """Keep the smallest depth per point; ties -> lowest polygon index (deterministic)."""
     bp = best_poly[k]
@@ -122,15 +177,38 @@ def _claim(k, j, d, best_d, best_poly, bits):
 
 @njit(cache=True, inline="always")
 def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, hi0, hi1, hi2, d_max,
-                 best_d, best_poly, bits):
+                 best_d, best_poly, bits, skin, cand, c0, cap):
     """Reference search, master points p0..p1-1 x slave polygons q0..q1-1: every point inside
-    the slave root box [lo, hi] grown by d_max + EPS is tested against every polygon.
-    Returns (n_tests, 0, kmin, kmax)."""
+    the slave root box [lo, hi] grown by d_max + skin + EPS is tested against every polygon.
+    skin > 0: a (point, polygon) pair is a candidate if it passes point_poly_skin and lies within
+    skin + EPS of the polygon's depth-prism box (the tree's leaf test, so tree and brute force
+    find the same candidate set); candidates (k, j) go to cand[c0 + n] while n < cap.
+    Returns (n_tests, 0, kmin, kmax, n_candidates) (n_candidates > cap: overflow)."""
     a0 = xf[0]; a1 = xf[1]; a2 = xf[2]; a3 = xf[3]; a4 = xf[4]; a5 = xf[5]
     a6 = xf[6]; a7 = xf[7]; a8 = xf[8]; t0 = xf[9]; t1 = xf[10]; t2 = xf[11]
-    g = d_max + EPS
+    g = d_max + skin + EPS
+    gs = skin + EPS
     lo0 -= g; lo1 -= g; lo2 -= g; hi0 += g; hi1 += g; hi2 += g
-    ntest = 0; kmin = p1 - p0; kmax = -1
+    ntest = 0; nc = 0; kmin = p1 - p0; kmax = -1
+    if skin <= 0.0:
+        # exact search (kept separate from the skin loop: a branch in the inner loop costs ~25%)
+        for i in range(p0, p1):
+            qx = pts[i, 0]; qy = pts[i, 1]; qz = pts[i, 2]
+            px = a0 * qx + a1 * qy + a2 * qz + t0
+            py = a3 * qx + a4 * qy + a5 * qz + t1
+            pz = a6 * qx + a7 * qy + a8 * qz + t2
+            if px < lo0 or px > hi0 or py < lo1 or py > hi1 or pz < lo2 or pz > hi2:
+                continue
+            k = i - p0
+            for j in range(q0, q1):
+                ntest += 1
+                d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
+                if d > 0.0:
+                    _claim(k, j, d, best_d, best_poly, bits)
+                    if k < kmin:
+                        kmin = k
+                    kmax = k
+        return ntest, 0, kmin, kmax, nc
     for i in range(p0, p1):
         qx = pts[i, 0]; qy = pts[i, 1]; qz = pts[i, 2]
         px = a0 * qx + a1 * qy + a2 * qz + t0
@@ -141,20 +219,38 @@ def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, 
         k = i - p0
         for j in range(q0, q1):
             ntest += 1
-            d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
+            ok, d = point_poly_skin(px, py, pz, j, verts, polys, normals, d_max, skin)
+            if not ok:
+                continue
+            # the polygon's box (as build_box_tree: min / max over its vertices)
+            v = polys[j, 0]
+            lx = verts[v, 0]; ly = verts[v, 1]; lz = verts[v, 2]
+            hx = lx; hy = ly; hz = lz
+            nv = 4 if polys[j, 3] >= 0 else 3
+            for e in range(1, nv):
+                v = polys[j, e]
+                lx = min(lx, verts[v, 0]); ly = min(ly, verts[v, 1]); lz = min(lz, verts[v, 2])
+                hx = max(hx, verts[v, 0]); hy = max(hy, verts[v, 1]); hz = max(hz, verts[v, 2])
+            if _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, normals[j, 0], normals[j, 1],
+                                normals[j, 2], d_max) > gs * gs:
+                continue
+            if nc < cap:
+                cand[c0 + nc, 0] = k; cand[c0 + nc, 1] = j
+            nc += 1
             if d > 0.0:
                 _claim(k, j, d, best_d, best_poly, bits)
                 if k < kmin:
                     kmin = k
                 kmax = k
-    return ntest, 0, kmin, kmax
+    return ntest, 0, kmin, kmax, nc
 
 
 @njit(cache=True, inline="always")
 def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                 box_min, box_max, box_child, box_poly, b_root,
-                xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack):
-    """Simultaneous sphere-tree / box-tree descent; same claims as search_brute.
+                xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack, skin, cand, c0, cap):
+    """Simultaneous sphere-tree / box-tree descent; same claims (and, skin > 0, the same
+    candidate set, in another order) as search_brute.
 
     Tests on a popped (sphere s: centre c, radius r; box b) pair, c mapped to the slave frame:
       inner box: c within r + d_max + EPS of the box (Euclidean distance to the box);
@@ -164,11 +260,15 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
     A point can only be claimed by j if it lies in j's depth prism, so these tests never drop a
     contact. Split rule: an inner box is split (sphere kept) unless the sphere is inner and larger
     (r >= half the box's largest extent); against a leaf box the sphere is split; leaf-leaf pairs
-    run the exact test. Returns (n_tests, n_visits, kmin, kmax)."""
+    run the exact test. skin > 0: every margin above is grown by skin (g = r + skin + EPS at leaf
+    boxes, r + d_max + skin + EPS at inner boxes; sd window [-(g + d_max), g)), so no point within
+    skin of a depth prism is dropped, and leaf-leaf pairs run point_poly_skin (candidates to
+    cand[c0 + n] while n < cap) plus the exact claim. Returns (n_tests, n_visits, kmin, kmax,
+    n_candidates)."""
     a0 = xf[0]; a1 = xf[1]; a2 = xf[2]; a3 = xf[3]; a4 = xf[4]; a5 = xf[5]
     a6 = xf[6]; a7 = xf[7]; a8 = xf[8]; t0 = xf[9]; t1 = xf[10]; t2 = xf[11]
     nstack = stack.shape[0]
-    ntest = 0; nvisit = 0; kmin = p1 - p0; kmax = -1
+    ntest = 0; nvisit = 0; nc = 0; kmin = p1 - p0; kmax = -1
     stack[0, 0] = s_root; stack[0, 1] = b_root
     top = 1
     while top > 0:
@@ -200,9 +300,9 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                 lz -= d_max * nz
             else:
                 hz -= d_max * nz
-            g = r + EPS
+            g = r + skin + EPS
         else:
-            g = r + d_max + EPS
+            g = r + d_max + skin + EPS
         ex = max(lx - cx, 0.0, cx - hx)
         ey = max(ly - cy, 0.0, cy - hy)
         ez = max(lz - cz, 0.0, cz - hz)
@@ -212,7 +312,14 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
             if s_leaf:
                 # leaf sphere centre == its point (bitwise), so (cx, cy, cz) is the transformed point
                 ntest += 1
-                d = point_poly(cx, cy, cz, j, verts, polys, normals, d_max)
+                if skin > 0.0:
+                    ok, d = point_poly_skin(cx, cy, cz, j, verts, polys, normals, d_max, skin)
+                    if ok:
+                        if nc < cap:
+                            cand[c0 + nc, 0] = sph_pt[s] - p0; cand[c0 + nc, 1] = j
+                        nc += 1
+                else:
+                    d = point_poly(cx, cy, cz, j, verts, polys, normals, d_max)
                 if d > 0.0:
                     k = sph_pt[s] - p0
                     _claim(k, j, d, best_d, best_poly, bits)
@@ -239,4 +346,4 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
             stack[top, 0] = s; stack[top, 1] = box_child[b, 0]
             stack[top + 1, 0] = s; stack[top + 1, 1] = box_child[b, 1]
         top += 2
-    return ntest, nvisit, kmin, kmax
+    return ntest, nvisit, kmin, kmax, nc

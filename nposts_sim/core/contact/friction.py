@@ -35,10 +35,10 @@ def asperity_1d(u, u_dot, anchor, k_a, f_max, v_s, dt=0.0):
         if fs2 * f < 0.0:  # rounding only (theory: sign(fs2) = sign(f)); keep the spring slack
             fs2 = 0.0
             f = fc
-        if dt > 0.0 and k_a > 0.0:
-            p += max(0.0, fs2 * (fs - fs2) / (k_a * dt))
-        else:
-            p += abs(fs2) * abs(u_dot)
+        # slipping: the spring holds its capped force while the surfaces slide at u_dot;
+        # power = force x sliding speed (bounded by the real motion, unlike the trial
+        # spring's excess, which can be large after a point changes polygon)
+        p += abs(fs2) * abs(u_dot)
         fs = fs2
         new_anchor = u + fs / k_a if k_a > 0.0 else u
     else:
@@ -80,10 +80,8 @@ def asperity_3(pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, k_a, f_max,
         if tx * fx + ty * fy + tz * fz <= 0.0:  # rounding only (theory: f_s'.f >= 0)
             tx = 0.0; ty = 0.0; tz = 0.0
             fx = cx; fy = cy; fz = cz
-        if dt > 0.0 and k_a > 0.0:
-            p += max(0.0, (tx * (sx - tx) + ty * (sy - ty) + tz * (sz - tz)) / (k_a * dt))
-        else:
-            p += math.sqrt(tx * tx + ty * ty + tz * tz) * sp
+        # slipping: capped spring force x sliding speed (see asperity_1d)
+        p += math.sqrt(tx * tx + ty * ty + tz * tz) * sp
         sx = tx; sy = ty; sz = tz
         slip = True
     else:

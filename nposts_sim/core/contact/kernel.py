@@ -9,6 +9,22 @@ array views are created in loops. Per pair the master's bounding sphere is first
 the slave's root box; only then is the (tree or brute-force) search run, and the contact loop
 visits only the claimed points (bit set `ContactState.bits`) and the points committed in
 contact at the previous pass (`ContactState.contact_pts`), never all master points.
+
+Temporal coherence ("skin", as in Verlet neighbour lists), per pair with skin = ContactModel.skin
+[p] > 0: a full search (tree or brute force per use_tree) runs with every margin grown by skin
+and stores the candidate (point, polygon) pairs: those within skin of a polygon's depth prism
+(bvh.point_poly_skin), plus the master->slave relative transform xf0 it ran at. The following
+passes only run the exact test on the candidates while
+    B = |Rrel c + trel - (Rrel0 c + trel0)| + r ||Rrel - Rrel0||_F / sqrt(2) <= skin / 2,
+(c, r: centre and radius of the master's root bounding sphere); otherwise, or if the candidate
+buffer overflowed, the full search runs again. For rotations ||Rrel - Rrel0||_F / sqrt(2) =
+2 sin(theta/2) <= theta (theta: angle of the relative rotation Rrel Rrel0^T), so B <= |dc| +
+r theta; for ANY matrices the largest displacement of a master point relative to the slave since
+the build is <= |dc| + r ||Rrel - Rrel0||_2 <= sqrt(2) B <= skin / sqrt(2) < skin, so every point
+inside a depth prism now was within skin of it at the build and is a candidate: the claims (the
+exact test on the same float coordinates) are bitwise those of the full search. A culled pair
+(bounding sphere vs root box grown by skin) stores an empty, valid list. skin = 0: full exact
+search every pass, no candidate buffers touched.
 """
 from typing import NamedTuple
 
@@ -16,7 +32,7 @@ import numpy as np
 from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
 
-from .bvh import EPS, build_box_tree, build_sphere_tree, search_brute, search_tree
+from .bvh import EPS, _claim, build_box_tree, build_sphere_tree, point_poly, search_brute, search_tree
 from .friction import asperity_3
 from .geometry import N_TAGS, PolySurface
 from .normal import normal_force
@@ -57,6 +73,7 @@ class ContactModel(NamedTuple):
     k_a: np.ndarray           # (npr,) asperity spring stiffness per area (N/m^3)
     v_s: np.ndarray           # (npr,) Coulomb-element saturation speed (m/s)
     d_max: np.ndarray         # (npr,) max depth caught behind a polygon (m)
+    skin: np.ndarray          # (npr,) candidate-list skin (m), 0 = full search every pass
 
 
 # indices into ContactState.counters (cumulative over all passes and find_contacts calls since the
@@ -64,7 +81,12 @@ class ContactModel(NamedTuple):
 CNT_TESTS = 0    # exact point-polygon tests
 CNT_VISITS = 1   # sphere-node x box-node pair visits of the tree descent (0 for brute force)
 CNT_SEARCHES = 2  # pair searches that passed the bounding-sphere / root-box cull
-N_COUNTERS = 3
+CNT_FULL = 3     # full pair searches (tree or brute force, incl. culled ones)
+CNT_CAND = 4     # pair passes served from the candidate list (no search)
+CNT_OVERFLOW = 5  # full searches whose candidates did not fit the pair's buffer
+N_COUNTERS = 6
+SKIN = 0.005     # m, default ContactModel.skin
+CAND_CAP = 512   # default candidate capacity per pair
 
 
 class ContactState(NamedTuple):
@@ -77,10 +99,15 @@ class ContactState(NamedTuple):
     contact_pts: np.ndarray   # (NPP,) int committed contact list: for pair p, entries
                               #   pr_pp0[p] .. pr_pp0[p] + pair_contacts[p] - 1 are the master
                               #   point offsets k (point - m_pt0) in contact, ascending
-    counters: np.ndarray      # (3,) int64 CUMULATIVE search counters, see CNT_*: [0] exact
-                              #   point-polygon tests, [1] tree node-pair visits, [2] pair searches
-                              #   past the cull. Zero after init/empty_contact; contact_pass only
-                              #   adds (take differences to measure one pass)
+    counters: np.ndarray      # (6,) int64 CUMULATIVE search counters, see CNT_*: [0] exact (or
+                              #   candidate) point-polygon tests, [1] tree node-pair visits, [2] pair
+                              #   searches past the cull, [3] full searches, [4] candidate-list
+                              #   passes, [5] candidate overflows. Zero after init/empty_contact;
+                              #   contact_pass only adds (take differences to measure one pass)
+    cand: np.ndarray          # (npr*cap,2) int candidate (k = point - m_pt0, global polygon) of pair p
+                              #   at rows p*cap .. p*cap + n_cand[p] - 1 (skin > 0 only)
+    n_cand: np.ndarray        # (npr,) int candidates of pair p; -1 = none valid (full search next)
+    cand_xf: np.ndarray       # (npr,12) master->slave transform the candidates were built at
     best_d: np.ndarray        # (maxm,) work: depth per master point; inf between passes
     best_poly: np.ndarray     # (maxm,) int work: polygon per master point; -1 between passes
     bits: np.ndarray          # (maxm//64+1,) uint64 work: claimed master points; 0 between passes
@@ -93,7 +120,8 @@ def build_contact_model(masters, slaves, pairs, use_tree=True):
 
     masters: list of dict(body=int, points=(n,3), area=(n,) or scalar)
     slaves:  list of dict(body=int, surface=PolySurface)
-    pairs:   list of dict(master=int, slave=int, k_p, c_p, s_p, mu, k_a, v_s, d_max)
+    pairs:   list of dict(master=int, slave=int, k_p, c_p, s_p, mu, k_a, v_s, d_max
+                          [, skin=SKIN (m, >= 0; 0 = full search every pass)])
     """
     m_body, m_pt0, pts, area, roots, sph = [], [0], [], [], [], [[], [], [], []]
     ns0 = 0
@@ -126,13 +154,16 @@ def build_contact_model(masters, slaves, pairs, use_tree=True):
     par = {k: np.array([float(p[k]) for p in pairs]) for k in keys}
     if np.any(par["v_s"] <= 0) or np.any(par["d_max"] <= 0):
         raise ValueError("v_s and d_max must be > 0")
+    skin = np.array([float(p.get("skin", SKIN)) for p in pairs])
+    if not np.all(np.isfinite(skin) & (skin >= 0)):
+        raise ValueError("skin must be finite and >= 0")
     i64 = lambda x: np.asarray(x, np.int64)  # noqa: E731
     cm = ContactModel(
         bool(use_tree), i64(m_body), i64(m_pt0), np.concatenate(pts), np.concatenate(area).astype(float),
         i64(roots), np.concatenate(sph[0]), np.concatenate(sph[1]), np.concatenate(sph[2]), np.concatenate(sph[3]),
         i64(s_body), i64(s_poly0), np.concatenate(verts), np.concatenate(polys), np.concatenate(normals),
         np.concatenate(tags).astype(np.int64), i64(broots), np.concatenate(box[0]), np.concatenate(box[1]),
-        np.concatenate(box[2]), np.concatenate(box[3]), pr_m, pr_s, pp0, *(par[k] for k in keys))
+        np.concatenate(box[2]), np.concatenate(box[3]), pr_m, pr_s, pp0, *(par[k] for k in keys), skin)
     return cm
 
 
@@ -147,29 +178,35 @@ def _depth(child, root):
     return best
 
 
-def init_contact_state(cm):
-    """Preallocated ContactState for cm (no contacts, anchors reset). Stack: a DFS pushing 2
-    per split holds <= 1 + (levels of both trees); doubled for margin."""
+def init_contact_state(cm, cand_cap=CAND_CAP):
+    """Preallocated ContactState for cm (no contacts, anchors reset, no valid candidate lists).
+    Stack: a DFS pushing 2 per split holds <= 1 + (levels of both trees); doubled for margin.
+    cand_cap: candidate (point, polygon) capacity per pair (a pair whose candidates do not fit
+    runs the full search every pass until they fit again, counted in counters[CNT_OVERFLOW])."""
     dm = [_depth(cm.sph_child, r) for r in cm.m_sph_root]
     ds = [_depth(cm.box_child, r) for r in cm.s_box_root]
     nstack = 2 * max([dm[a] + ds[b] for a, b in zip(cm.pr_master, cm.pr_slave)], default=1) + 8
     npp = int(cm.pr_pp0[-1]); npr = len(cm.pr_master)
     maxm = int(np.diff(cm.m_pt0).max()) if len(cm.m_body) else 1
-    return _state(npp, npr, maxm, nstack)
+    if int(cand_cap) < 1:
+        raise ValueError("cand_cap must be >= 1")
+    return _state(npp, npr, maxm, nstack, int(cand_cap))
 
 
-def _state(npp, npr, maxm, nstack):
+def _state(npp, npr, maxm, nstack, cap):
     return ContactState(np.zeros((npp, 3)), np.zeros(npp, np.int8), np.zeros(npr, np.int64),
                         np.zeros((npr, N_TAGS), np.int64), np.zeros((npr, 3)), np.zeros(npr),
                         np.zeros(npp, np.int64), np.zeros(N_COUNTERS, np.int64),
+                        np.zeros((npr * cap, 2), np.int64), np.full(npr, -1, np.int64), np.zeros((npr, 12)),
                         np.full(maxm, np.inf), np.full(maxm, -1, np.int64),
                         np.zeros(maxm // 64 + 1, np.uint64), np.zeros((nstack, 2), np.int64), np.zeros(12))
 
 
-def make_contact(masters, slaves, pairs, use_tree=True):
-    """(ContactModel, ContactState) ready for contact_pass."""
+def make_contact(masters, slaves, pairs, use_tree=True, cand_cap=CAND_CAP):
+    """(ContactModel, ContactState) ready for contact_pass (pair key `skin` optional, see
+    build_contact_model; cand_cap see init_contact_state)."""
     cm = build_contact_model(masters, slaves, pairs, use_tree)
-    return cm, init_contact_state(cm)
+    return cm, init_contact_state(cm, cand_cap)
 
 
 def empty_contact(use_tree=True):
@@ -184,8 +221,8 @@ def empty_contact(use_tree=True):
     cm = ContactModel(
         bool(use_tree), i0(0), i0(1), f0(0, 3), f0(0), i0(0), f0(0, 3), f0(0), i0(0, 2), i0(0),
         i0(0), i0(1), f0(0, 3), i0(0, 4), f0(0, 3), i0(0), i0(0), f0(0, 3), f0(0, 3), i0(0, 2), i0(0),
-        i0(0), i0(0), i0(1), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0))
-    return cm, _state(0, 0, 1, 1)
+        i0(0), i0(0), i0(1), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0))
+    return cm, _state(0, 0, 1, 1, 1)
 
 
 # ---------------------------------------------------------------- jitted
@@ -210,36 +247,123 @@ def _set_xform(xf, x, R, mb, sb):
 
 
 @njit(cache=True, inline="always")
-def search_pair(x, R, mb, sb, p0, p1, q0, q1, s_root, b_root, d_max, use_tree,
+def search_pair(p0, p1, q0, q1, s_root, b_root, d_max, use_tree,
                 pts, sph_c, sph_r, sph_child, sph_pt, box_min, box_max, box_child, box_poly,
-                verts, polys, normals, xf, best_d, best_poly, bits, stack, counters):
-    """Search one pair: master points p0..p1-1 (body mb, sphere root s_root) against slave
-    polygons q0..q1-1 (body sb, box root b_root). Sets xf, culls the master's bounding sphere
-    (grown by d_max) against the slave's root box, then runs the tree or brute-force search
-    into best_d / best_poly / bits (index k = point - p0; see bvh) and adds to counters.
-    Returns the claimed range (kmin, kmax); kmin > kmax when nothing was claimed."""
-    _set_xform(xf, x, R, mb, sb)
+                verts, polys, normals, xf, best_d, best_poly, bits, stack, counters, skin, cand, c0, cap):
+    """Full search of one pair: master points p0..p1-1 (sphere root s_root) against slave
+    polygons q0..q1-1 (box root b_root), xf already set (_set_xform). Culls the master's bounding
+    sphere (grown by d_max + skin) against the slave's root box, then runs the tree or
+    brute-force search into best_d / best_poly / bits (index k = point - p0; see bvh) and adds to
+    counters; skin > 0: candidates to cand[c0 ..] (up to cap). Returns (kmin, kmax, n_cand):
+    the claimed range (kmin > kmax when nothing was claimed) and the candidates found (0 when
+    culled; > cap: overflow)."""
     qx = sph_c[s_root, 0]; qy = sph_c[s_root, 1]; qz = sph_c[s_root, 2]
     cx = xf[0] * qx + xf[1] * qy + xf[2] * qz + xf[9]
     cy = xf[3] * qx + xf[4] * qy + xf[5] * qz + xf[10]
     cz = xf[6] * qx + xf[7] * qy + xf[8] * qz + xf[11]
-    g = sph_r[s_root] + d_max + EPS
+    g = sph_r[s_root] + d_max + skin + EPS
     if (cx < box_min[b_root, 0] - g or cx > box_max[b_root, 0] + g or cy < box_min[b_root, 1] - g
             or cy > box_max[b_root, 1] + g or cz < box_min[b_root, 2] - g or cz > box_max[b_root, 2] + g):
-        return p1 - p0, -1
+        return p1 - p0, -1, 0
     if use_tree:
-        nt, nv, kmin, kmax = search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
-                                         box_min, box_max, box_child, box_poly, b_root,
-                                         xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack)
+        nt, nv, kmin, kmax, nc = search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
+                                             box_min, box_max, box_child, box_poly, b_root,
+                                             xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack,
+                                             skin, cand, c0, cap)
     else:
-        nt, nv, kmin, kmax = search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1,
-                                          box_min[b_root, 0], box_min[b_root, 1], box_min[b_root, 2],
-                                          box_max[b_root, 0], box_max[b_root, 1], box_max[b_root, 2],
-                                          d_max, best_d, best_poly, bits)
-    counters[0] += nt
-    counters[1] += nv
-    counters[2] += 1
+        nt, nv, kmin, kmax, nc = search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1,
+                                              box_min[b_root, 0], box_min[b_root, 1], box_min[b_root, 2],
+                                              box_max[b_root, 0], box_max[b_root, 1], box_max[b_root, 2],
+                                              d_max, best_d, best_poly, bits, skin, cand, c0, cap)
+    counters[CNT_TESTS] += nt
+    counters[CNT_VISITS] += nv
+    counters[CNT_SEARCHES] += 1
+    return kmin, kmax, nc
+
+
+@njit(cache=True, inline="always")
+def cand_claims(pts, p0, xf, verts, polys, normals, d_max, cand, c0, nc, best_d, best_poly, bits):
+    """Exact test on the candidates cand[c0 .. c0 + nc - 1] (same point transform and test as
+    the searches, so bitwise the same claims). Returns (kmin, kmax)."""
+    a0 = xf[0]; a1 = xf[1]; a2 = xf[2]; a3 = xf[3]; a4 = xf[4]; a5 = xf[5]
+    a6 = xf[6]; a7 = xf[7]; a8 = xf[8]; t0 = xf[9]; t1 = xf[10]; t2 = xf[11]
+    kmin = np.int64(1) << 62; kmax = -1
+    for c in range(c0, c0 + nc):
+        k = cand[c, 0]; j = cand[c, 1]
+        i = p0 + k
+        qx = pts[i, 0]; qy = pts[i, 1]; qz = pts[i, 2]
+        px = a0 * qx + a1 * qy + a2 * qz + t0
+        py = a3 * qx + a4 * qy + a5 * qz + t1
+        pz = a6 * qx + a7 * qy + a8 * qz + t2
+        d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
+        if d > 0.0:
+            _claim(k, j, d, best_d, best_poly, bits)
+            if k < kmin:
+                kmin = k
+            if k > kmax:
+                kmax = k
     return kmin, kmax
+
+
+@njit(cache=True, inline="always")
+def skin_motion(xf, xf0, p, sph_c, sph_r, s_root):
+    """Motion bound B since the candidates of pair p were built at xf0[p] (module docstring):
+    |dc| + r ||Rrel - Rrel0||_F / sqrt(2), c, r = the master's root sphere."""
+    qx = sph_c[s_root, 0]; qy = sph_c[s_root, 1]; qz = sph_c[s_root, 2]
+    f2 = 0.0; c2 = 0.0
+    for i in range(3):
+        e0 = xf[3 * i] - xf0[p, 3 * i]
+        e1 = xf[3 * i + 1] - xf0[p, 3 * i + 1]
+        e2 = xf[3 * i + 2] - xf0[p, 3 * i + 2]
+        f2 += e0 * e0 + e1 * e1 + e2 * e2
+        dc = e0 * qx + e1 * qy + e2 * qz + (xf[9 + i] - xf0[p, 9 + i])
+        c2 += dc * dc
+    return np.sqrt(c2) + sph_r[s_root] * np.sqrt(0.5 * f2)
+
+
+@njit(cache=True, inline="always")
+def pair_claims(cm, cs, p, x, R):
+    """Claims of pair p at the current pose (sets cs.xf): from the candidate list if skin > 0,
+    the list is valid and the motion bound since its build is <= skin / 2, else by a full search
+    (which rebuilds the list when skin > 0). Returns (kmin, kmax) as search_pair.
+    Inlined into contact_pass (binds the members it needs; the helpers get plain arrays)."""
+    ms = cm.pr_master[p]; ss = cm.pr_slave[p]
+    mb = cm.m_body[ms]; sb = cm.s_body[ss]
+    p0 = cm.m_pt0[ms]; s_root = cm.m_sph_root[ms]
+    d_max = cm.d_max[p]; skin = cm.skin[p]
+    xf = cs.xf; cand = cs.cand; n_cand = cs.n_cand; cand_xf = cs.cand_xf; counters = cs.counters
+    pts = cm.pts; sph_c = cm.sph_c; sph_r = cm.sph_r
+    verts = cm.verts; polys = cm.polys; normals = cm.normals
+    best_d = cs.best_d; best_poly = cs.best_poly; bits = cs.bits
+    _set_xform(xf, x, R, mb, sb)
+    cap = 0; c0 = 0
+    if skin > 0.0:
+        cap = cand.shape[0] // n_cand.shape[0]
+        c0 = p * cap
+        nc = n_cand[p]
+        if nc >= 0 and skin_motion(xf, cand_xf, p, sph_c, sph_r, s_root) <= 0.5 * skin:
+            counters[CNT_CAND] += 1
+            counters[CNT_TESTS] += nc
+            return cand_claims(pts, p0, xf, verts, polys, normals, d_max, cand, c0, nc, best_d, best_poly, bits)
+    kmin, kmax, nc = search_pair(p0, cm.m_pt0[ms + 1], cm.s_poly0[ss], cm.s_poly0[ss + 1], s_root,
+                                 cm.s_box_root[ss], d_max, cm.use_tree, pts, sph_c, sph_r, cm.sph_child,
+                                 cm.sph_pt, cm.box_min, cm.box_max, cm.box_child, cm.box_poly, verts, polys,
+                                 normals, xf, best_d, best_poly, bits, cs.stack, counters, skin, cand, c0, cap)
+    counters[CNT_FULL] += 1
+    if skin > 0.0:
+        if nc > cap:
+            n_cand[p] = -1
+            counters[CNT_OVERFLOW] += 1
+        else:
+            n_cand[p] = nc
+            for i in range(12):
+                cand_xf[p, i] = xf[i]
+    return kmin, kmax
+
+
+@njit(cache=True)
+def _pair_claims_py(cm, cs, p, x, R):
+    return pair_claims(cm, cs, p, x, R)
 
 
 @njit(cache=True)
@@ -255,6 +379,8 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
     bitwise-identical results).
     commit: store anchors, in-contact flags, contact lists and per-pair counters (corrector);
     else anchors are trial values (predictor). dt (s) is used for the slip dissipation rate.
+    Per pair the claims come from the candidate list or a full search (pair_claims, module
+    docstring); both give bitwise the same claims, hence the same results.
     cs.counters accumulates the search counters (see CNT_*).
     Returns (energy J = normal + asperity spring, dissipated power W, max depth m, n_contacts).
     """
@@ -307,10 +433,7 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
         ms = pr_master[p]; ss = pr_slave[p]
         mb = m_body[ms]; sb = s_body[ss]
         i0 = m_pt0[ms]
-        kmin, kmax = search_pair(x, R, mb, sb, i0, m_pt0[ms + 1], s_poly0[ss], s_poly0[ss + 1],
-                                 m_sph_root[ms], s_box_root[ss], d_max[p], use_tree,
-                                 pts, sph_c, sph_r, sph_child, sph_pt, box_min, box_max, box_child, box_poly,
-                                 verts, polys, normals, xf, best_d, best_poly, bits, stack, counters)
+        kmin, kmax = pair_claims(cm, cs, p, x, R)
         q0 = pr_pp0[p]
         if commit:
             # release the points that left contact (their anchors restart at the next touch)
@@ -424,18 +547,26 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
 
 
 # ---------------------------------------------------------------- python helpers
-def find_contacts(cm, cs, pair, x, R, use_tree=None):
+def find_contacts(cm, cs, pair, x, R, use_tree=None, skin_path=False):
     """Contact set of one pair (for tests / diagnostics): dict of arrays
     point (global index), poly, depth, normal (slave frame), position (projected, slave frame).
-    Runs the same search as contact_pass (adds to cs.counters, leaves the work arrays clean)."""
+    Default: a fresh full exact search (skin 0, candidate lists untouched); skin_path=True: the
+    claims exactly as contact_pass makes them (candidate list or full search, updating the pair's
+    list). Adds to cs.counters, leaves the work arrays clean."""
     ut = cm.use_tree if use_tree is None else bool(use_tree)
     ms = int(cm.pr_master[pair]); ss = int(cm.pr_slave[pair])
     i0 = int(cm.m_pt0[ms]); m = int(cm.m_pt0[ms + 1]) - i0
-    search_pair(np.asarray(x, float), np.asarray(R, float), cm.m_body[ms], cm.s_body[ss], i0, i0 + m,
-                cm.s_poly0[ss], cm.s_poly0[ss + 1], cm.m_sph_root[ms], cm.s_box_root[ss], cm.d_max[pair], ut,
-                cm.pts, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.box_min, cm.box_max, cm.box_child,
-                cm.box_poly, cm.verts, cm.polys, cm.normals, cs.xf, cs.best_d, cs.best_poly, cs.bits, cs.stack,
-                cs.counters)
+    x = np.asarray(x, float); R = np.asarray(R, float)
+    if skin_path:
+        if ut != cm.use_tree:
+            cm = cm._replace(use_tree=ut)
+        _pair_claims_py(cm, cs, pair, x, R)
+    else:
+        _set_xform(cs.xf, x, R, cm.m_body[ms], cm.s_body[ss])
+        search_pair(i0, i0 + m, cm.s_poly0[ss], cm.s_poly0[ss + 1], cm.m_sph_root[ms], cm.s_box_root[ss],
+                    cm.d_max[pair], ut, cm.pts, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.box_min,
+                    cm.box_max, cm.box_child, cm.box_poly, cm.verts, cm.polys, cm.normals, cs.xf, cs.best_d,
+                    cs.best_poly, cs.bits, cs.stack, cs.counters, 0.0, cs.cand, 0, 0)
     k = np.nonzero(cs.best_poly[:m] >= 0)[0]
     j = cs.best_poly[k].copy(); d = cs.best_d[k].copy()
     cs.best_poly[k] = -1; cs.best_d[k] = np.inf; cs.bits[:] = 0
@@ -444,3 +575,14 @@ def find_contacts(cm, cs, pair, x, R, use_tree=None):
     ps = cm.pts[i0 + k] @ Rr.T + t
     n = cm.normals[j]
     return dict(point=i0 + k, poly=j, depth=d, normal=n, position=ps + d[:, None] * n)
+
+
+def candidates(cm, cs, pair):
+    """The stored candidate list of a pair: (k (point - m_pt0), poly) int arrays, or None if not
+    valid (no build yet / overflow / skin 0)."""
+    nc = int(cs.n_cand[pair])
+    if nc < 0:
+        return None
+    cap = len(cs.cand) // len(cs.n_cand)
+    c = cs.cand[pair * cap: pair * cap + nc]
+    return c[:, 0].copy(), c[:, 1].copy()

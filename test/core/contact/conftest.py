@@ -18,11 +18,13 @@ def pair(master, slave, **over):
     return d
 
 
-def wheel_on_pan(kind="stops", use_tree=True, wheel_body=0, pan_body=1, n_circ=144, n_width=4):
-    """Wheel (body 0) on a pan (body 1); returns cm, cs."""
+def wheel_on_pan(kind="stops", use_tree=True, wheel_body=0, pan_body=1, n_circ=144, n_width=4, skin=None,
+                 cand_cap=512):
+    """Wheel (body 0) on a pan (body 1); returns cm, cs. skin None: the model default."""
     pts, area = wheel_points(0.35, 0.22, n_circ, n_width)
+    pr = pair(0, 0) if skin is None else pair(0, 0, skin=skin)
     return make_contact([dict(body=wheel_body, points=pts, area=area)],
-                        [dict(body=pan_body, surface=dishpan(kind))], [pair(0, 0)], use_tree)
+                        [dict(body=pan_body, surface=dishpan(kind))], [pr], use_tree, cand_cap)
 
 
 def rot(axis, ang):

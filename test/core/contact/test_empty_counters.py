@@ -1,9 +1,10 @@
 """empty_contact (scenes without contact), cumulative search counters, clean work arrays."""
 import numba
 import numpy as np
+import pytest
 
 from conftest import rot, wheel_on_pan
-from nposts_sim.core.contact import CNT_SEARCHES, CNT_TESTS, CNT_VISITS, contact_pass, empty_contact
+from nposts_sim.core.contact import CNT_CAND, CNT_FULL, CNT_SEARCHES, CNT_TESTS, CNT_VISITS, contact_pass, empty_contact
 
 
 def _pose(z, spin=0.123):
@@ -32,7 +33,7 @@ def test_empty_contact_pass_touches_nothing():
 
 
 def test_counters_accumulate_and_cull():
-    cm, cs = wheel_on_pan("stops")
+    cm, cs = wheel_on_pan("stops", skin=0.0)   # skin 0: full search every pass
     z0 = np.zeros((2, 3))
     x, R = _pose(0.34)
     contact_pass(cm, cs, x, R, z0, z0, np.zeros((2, 3)), np.zeros((2, 3)), 1e-4, True)
@@ -44,19 +45,21 @@ def test_counters_accumulate_and_cull():
     x, R = _pose(2.0)
     F = np.zeros((2, 3))
     assert contact_pass(cm, cs, x, R, z0, z0, F, np.zeros((2, 3)), 1e-4, True)[3] == 0
-    assert np.array_equal(cs.counters, 2 * c1) and np.all(F == 0.0)
+    assert np.array_equal(cs.counters[:CNT_FULL], 2 * c1[:CNT_FULL]) and np.all(F == 0.0)
+    assert cs.counters[CNT_FULL] == 3 and cs.counters[CNT_CAND] == 0   # culled passes count as full searches
     assert cs.pair_contacts[0] == 0 and not cs.in_contact.any() and np.all(cs.anchor == 0.0)
 
 
-def test_tree_and_brute_contact_pass_bitwise_equal():
+@pytest.mark.parametrize("skin", [0.0, None])
+def test_tree_and_brute_contact_pass_bitwise_equal(skin):
     a = np.radians(52.0)
     poses = [_pose(0.34), _pose(0.40),
              (np.array([[0.26 - 0.38 * np.cos(a), 0.0, 0.04 + 0.38 * np.sin(a)], [0, 0, 0.0]]),
               np.stack([rot([0, 1, 0], 0.7), np.eye(3)]))]
     rng = np.random.default_rng(3)
     v = rng.normal(size=(2, 3)) * 0.2; w = rng.normal(size=(2, 3))
-    cmt, cst = wheel_on_pan("stops", use_tree=True)
-    cmb, csb = wheel_on_pan("stops", use_tree=False)
+    cmt, cst = wheel_on_pan("stops", use_tree=True, skin=skin)
+    cmb, csb = wheel_on_pan("stops", use_tree=False, skin=skin)
     for x, R in poses * 2:
         for commit in (False, True):
             out = []

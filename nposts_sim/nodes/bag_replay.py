@@ -1,0 +1,152 @@
+"""bag_replay: play a rig bag to a lockstep rig_node, one command per simulated sample.
+
+Reads the bag with rosbags (nposts_sim.io.bags.read_rig_bag; ``mapping`` for foreign bags)
+and publishes, in recorded-time order,
+
+* the post motion on ``rig/post_commands`` (std_msgs/Float64MultiArray): the commands
+  (``drive: commands``) or the measured post displacements (``drive: measured``);
+* the measured road-arm angles on ``/lab/road_arm_states`` (sensor_msgs/JointState), header
+  stamp = the recorded time.
+
+Lockstep protocol: the rig at t = 0 is at rest and stands for the first recorded sample, so
+the first post sample is not sent; command i (i >= 1) is published only after the rig's
+``vehicle/road_arm_states`` answer to command i-1 arrived (nothing queues, nothing is
+dropped). The rig's sample after command i has stamp i / rate = recorded t_i - t_0. Measured
+samples with recorded time <= t_i are published before command i. Exits (code 0) when the
+bag is done; code 2 on bad input, 3 when the rig stops answering (``response_timeout_s``).
+"""
+import math
+import sys
+import time
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from msg_adapters.joint_state import joint_state_msg
+from msg_adapters.post_commands import msg_from_post_z
+
+from ._common import COMMAND_QOS, STATE_QOS, declare_parameter_table
+
+PARAMETERS = {
+    "bag": ("", "rosbag2 directory (or .mcap / .db3 file) to play"),
+    "mapping": ("", "bag mapping file for a foreign bag ('' = the project's topics)"),
+    "drive": ("commands", "post motion to send: commands | measured"),
+    "post_commands_topic": ("rig/post_commands", "Float64MultiArray out, to the rig"),
+    "lab_arms_topic": ("/lab/road_arm_states", "JointState out, measured arm angles"),
+    "rig_arms_topic": ("vehicle/road_arm_states", "JointState in, the rig's answer per sample"),
+    "wait_for_subscribers_s": (60.0, "wait this long for the rig (and a comparator) to connect"),
+    "require_lab_subscriber": (True, "also wait for a subscriber of the measured angles"),
+    "response_timeout_s": (30.0, "give up when the rig does not answer a command for this long"),
+    "max_samples": (0, "play at most this many samples (0 = all)"),
+}
+
+
+class BagReplay(Node):
+    def __init__(self, **kw):
+        super().__init__("bag_replay", **kw)
+        p = self.params = declare_parameter_table(self, PARAMETERS)
+        if p["drive"] not in ("commands", "measured"):
+            raise ValueError(f"drive must be commands or measured, got {p['drive']!r}")
+        if not p["bag"]:
+            raise ValueError("parameter 'bag' is empty")
+        from nposts_sim.io.bags import ARM_NAMES, read_rig_bag
+        from nposts_sim.replay_cli import _drive_stream
+        rec = read_rig_bag(p["bag"], p["mapping"] or None)
+        notes = []
+        key, src = _drive_stream(rec, p["drive"], notes)
+        for n in notes + list(rec.warnings):
+            self.get_logger().warn(n)
+        self.cmd_t, self.cmd_z = src.t, src.position
+        self.lab = rec.lab_arms
+        if self.lab is None:
+            self.get_logger().warn("the bag has no measured arm angles; sending commands only")
+        self.arm_names = list(ARM_NAMES)
+        n = self.cmd_t.size
+        if p["max_samples"] > 0:
+            n = min(n, int(p["max_samples"]))
+        self.n = n
+        self.pub_cmd = self.create_publisher(Float64MultiArray, p["post_commands_topic"], COMMAND_QOS)
+        self.pub_lab = self.create_publisher(JointState, p["lab_arms_topic"], STATE_QOS)
+        self.answers = 0
+        self.create_subscription(JointState, p["rig_arms_topic"], self._on_rig, STATE_QOS)
+        self.get_logger().info(f"bag_replay: {n} samples of {key} from {p['bag']}")
+
+    def _on_rig(self, _msg):
+        self.answers += 1
+
+    def _spin_until(self, pred, timeout):
+        end = time.monotonic() + timeout
+        while not pred():
+            if time.monotonic() > end or not self.context.ok():
+                return False
+            rclpy.spin_once(self, timeout_sec=0.01)
+        return True
+
+    def _publish_lab_until(self, t_max, k):
+        lab = self.lab
+        if lab is None:
+            return k
+        while k < lab.t.size and lab.t[k] <= t_max + 1e-9:
+            pos = lab.position[k]
+            self.pub_lab.publish(joint_state_msg(float(lab.t[k]), self.arm_names,
+                                                 np.where(np.isfinite(pos), pos, np.nan),
+                                                 [], []))
+            k += 1
+        return k
+
+    def play(self) -> int:
+        p = self.params
+        need_lab = self.lab is not None and p["require_lab_subscriber"]
+        ok = self._spin_until(lambda: self.pub_cmd.get_subscription_count() > 0
+                              and (not need_lab or self.pub_lab.get_subscription_count() > 0),
+                              p["wait_for_subscribers_s"])
+        if not ok:
+            self.get_logger().error("no rig (or no comparator) subscribed in time")
+            return 3
+        time.sleep(0.5)   # let discovery settle both ways (the rig's answers must reach us)
+        t_start = time.monotonic()
+        k = self._publish_lab_until(self.cmd_t[0], 0)
+        for i in range(1, self.n):
+            want = self.answers + 1
+            self.pub_cmd.publish(msg_from_post_z(self.cmd_z[i]))
+            if not self._spin_until(lambda: self.answers >= want, p["response_timeout_s"]):
+                self.get_logger().error(f"the rig did not answer command {i} within "
+                                        f"{p['response_timeout_s']} s")
+                return 3
+            k = self._publish_lab_until(self.cmd_t[i], k)
+        wall = time.monotonic() - t_start
+        sim_s = float(self.cmd_t[self.n - 1] - self.cmd_t[0])
+        rtf = sim_s / wall if wall > 0 else math.nan
+        self._spin_until(lambda: False, 0.5)   # flush the last messages
+        self.get_logger().info(f"bag_replay done: {self.n - 1} commands, {k} measured samples, "
+                               f"{sim_s:.3f} s simulated in {wall:.3f} s wall (RTF {rtf:.3f})")
+        print(f"bag_replay: RTF {rtf:.4f} ({sim_s:.3f} s in {wall:.3f} s)", flush=True)
+        return 0
+
+
+def main(args=None) -> int:
+    from nposts_sim.errors import NpostsError
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = BagReplay()
+        code = node.play()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = 130
+    except (ValueError, NpostsError) as exc:
+        print(f"bag_replay: error: {exc}", file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

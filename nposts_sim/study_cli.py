@@ -1,0 +1,174 @@
+"""`nposts study`: what accuracy costs in time, measured on the default rig scene.
+
+Every knob that trades accuracy for speed is swept one at a time from the default while the
+others stay at their defaults; each setting runs the same excitations as a converged
+reference (time step refined to 1/4 of the stable limit, finest contact resolution) and is
+scored by the same metrics the comparator uses (arm angles, deg) and by its cost (us/step,
+real-time factor, wall time: medians of repeated runs, JIT excluded).
+"""
+import json
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+RUNS = ("shake_40mm_1.0hz", "shake_70mm_1.5hz", "ramp_shake_90mm")   # gentle, stops, ramp
+QUICK_RUNS = ("shake_40mm_1.0hz",)
+
+# knob -> list of (label, rig options, solver options, effects to drop)
+KNOBS = {
+    "time step (fraction of the stable limit)": [
+        (f"dt x{f}", {}, {"safety": 0.8 * f}, ()) for f in (1.0, 0.5, 0.25)],
+    "joint penalty stiffness (N/m)": [
+        (f"k {k:.0e}", {"joint_stiffness": k}, {}, ()) for k in (5e6, 2e7, 8e7)],
+    "contact penalty stiffness (x data-sheet value)": [
+        (f"kp x{s}", {"contact_stiffness_scale": s}, {}, ()) for s in (0.5, 1.0, 2.0)],
+    "contact points per wheel": [
+        (f"{n * w} pts", {"contact_points_around": n, "contact_points_across": w}, {}, ())
+        for n, w in ((36, 2), (72, 3), (144, 4))],
+    "contact search": [("tree", {"contact_search": "tree"}, {}, ()),
+                       ("brute force", {"contact_search": "brute_force"}, {}, ())],
+    "torsion-bar damping form": [("implicit", {"damping_mode": "implicit"}, {}, ()),
+                                 ("explicit", {"damping_mode": "explicit"}, {}, ())],
+    "effects": [("all", {}, {}, ()), ("no friction", {}, {}, ("friction", "contact_friction")),
+                ("no stops", {}, {}, ("stops",)), ("bolted wheels", {"variant": "bolted"}, {}, ())],
+}
+QUICK_KNOBS = {k: KNOBS[k] for k in ("time step (fraction of the stable limit)",
+                                     "contact points per wheel", "torsion-bar damping form",
+                                     "effects")}
+
+
+def _scene(rig_opts, solver_opts, drop):
+    from nposts_sim.scene import load_scene
+    from nposts_sim.scene.parse import EFFECTS
+    data = {"name": "study", "rig": dict({"variant": "contact"}, **rig_opts)}
+    if solver_opts:
+        data["solver"] = dict(solver_opts)
+    spec = load_scene(data)
+    if drop:
+        data["effects"] = [e for e in spec["effects"] if e not in drop and e in EFFECTS]
+        spec = load_scene(data)
+    return spec
+
+
+def _run_setting(spec_scene, runs, repeats, duration):
+    from nposts_sim.rig.excitations import run_by_name
+    from nposts_sim.rig.runner import simulate
+    from nposts_sim.rig.session import RigSession
+    sess = RigSession(spec_scene, force_dt=True)
+    out = {}
+    for name in runs:
+        spec = run_by_name(name)
+        if duration and spec.is_harmonic:
+            spec = spec._replace(duration_s=duration)
+        walls = []
+        res = None
+        for _ in range(repeats):
+            res = simulate(sess, spec)
+            walls.append(res.wall_time_s)
+        wall = statistics.median(walls)
+        out[name] = {"t": res.t, "theta": res.rs[:, sess._arms, 0], "wall": wall,
+                     "steps": res.steps, "dt": sess.dt, "energy": float(np.max(np.abs(res.energy_ratio - 1))),
+                     "gap": float(np.max(res.max_joint_gap)), "spec": spec}
+    return out, sess
+
+
+def _score(ref, cur):
+    from nposts_sim.compare.metrics import compute_report
+    rows = {}
+    for name, r in cur.items():
+        R = ref[name]
+        n = min(len(R["t"]), len(r["t"]))
+        spec = r["spec"]
+        rep = compute_report(R["t"][:n], R["theta"][:n], r["theta"][:n],
+                             kind="harmonic" if spec.is_harmonic else "ramp",
+                             frequency_hz=spec.freq_hz or None, duration_s=spec.duration_s)
+        err = np.degrees(r["theta"][:n] - R["theta"][:n])
+        p2p = np.degrees(np.ptp(R["theta"][:n], axis=0)).mean()
+        rows[name] = {"rms_error_deg": float(np.sqrt(np.mean(err ** 2))),
+                      "peak_error_deg": float(np.max(np.abs(err))),
+                      "rms_error_pct_of_p2p": float(100 * np.sqrt(np.mean(err ** 2)) / p2p),
+                      "magnitude_difference_pct": rep["overall"]["magnitude_difference_pct"],
+                      "energy_ratio_error": r["energy"], "max_joint_gap_m": r["gap"],
+                      "us_per_step": r["wall"] / r["steps"] * 1e6,
+                      "rtf": r["steps"] * r["dt"] / r["wall"], "wall_s": r["wall"], "dt_s": r["dt"]}
+    return rows
+
+
+def study(out, quick=False):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = QUICK_RUNS if quick else RUNS
+    knobs = QUICK_KNOBS if quick else KNOBS
+    duration = 6.0 if quick else 9.0
+    repeats = 1 if quick else 3
+    print(f"reference: dt = 1/4 of the stable limit, {'144x4' if quick else '288x6'} contact points")
+    ref_opts = {} if quick else {"contact_points_around": 288, "contact_points_across": 6}
+    ref, _ = _run_setting(_scene(ref_opts, {"safety": 0.2}, ()), runs, 1, duration)
+    table = []
+    for knob, settings in knobs.items():
+        for label, rig_opts, solver_opts, drop in settings:
+            t0 = time.perf_counter()
+            try:
+                cur, sess = _run_setting(_scene(rig_opts, solver_opts, drop), runs, repeats, duration)
+            except Exception as exc:  # an unstable or refused setting is a result too
+                table.append({"knob": knob, "setting": label, "error": str(exc)})
+                print(f"  {knob:45s} {label:14s} failed: {exc}")
+                continue
+            for run, row in _score(ref, cur).items():
+                table.append({"knob": knob, "setting": label, "run": run, **row})
+            agg = [r for r in table if r.get("setting") == label and r.get("knob") == knob]
+            print(f"  {knob:45s} {label:14s} RMS err {np.mean([r['rms_error_deg'] for r in agg]):.4f} deg"
+                  f"  RTF {np.median([r['rtf'] for r in agg]):.2f}  ({time.perf_counter() - t0:.0f} s)")
+    (out / "study.json").write_text(json.dumps(table, indent=2, default=float))
+    _markdown(out / "study.md", table)
+    _pareto(out / "pareto.png", table)
+    print(f"wrote {out / 'study.md'}, {out / 'study.json'}, {out / 'pareto.png'}")
+    return table
+
+
+def _markdown(path, table):
+    lines = ["| knob | setting | run | RMS err (deg) | peak err (deg) | RMS / mean p-p (%) | "
+             "magnitude diff (%) | energy err | joint gap (mm) | us/step | RTF |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in table:
+        if "error" in r:
+            lines.append(f"| {r['knob']} | {r['setting']} | | failed: {r['error'][:80]} | | | | | | | |")
+            continue
+        lines.append(f"| {r['knob']} | {r['setting']} | {r['run']} | {r['rms_error_deg']:.4f} | "
+                     f"{r['peak_error_deg']:.4f} | {r['rms_error_pct_of_p2p']:.2f} | "
+                     f"{r['magnitude_difference_pct']:.2f} | {r['energy_ratio_error']:.2e} | "
+                     f"{1e3 * r['max_joint_gap_m']:.2f} | {r['us_per_step']:.1f} | {r['rtf']:.2f} |")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _pareto(path, table):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(8, 6))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(111)
+    for knob in dict.fromkeys(r["knob"] for r in table):
+        rows = [r for r in table if r["knob"] == knob and "error" not in r]
+        pts = {}
+        for r in rows:
+            pts.setdefault(r["setting"], []).append((r["rtf"], r["rms_error_deg"]))
+        xs = [np.median([p[0] for p in v]) for v in pts.values()]
+        ys = [max(1e-6, np.mean([p[1] for p in v])) for v in pts.values()]
+        ax.loglog(xs, ys, "o-", label=knob)
+        for x, y, lab in zip(xs, ys, pts):
+            ax.annotate(lab, (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    ax.set_xlabel("real-time factor (higher is faster)")
+    ax.set_ylabel("RMS road-arm angle error vs reference (deg)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("accuracy against cost, default rig scene")
+    fig.savefig(path, dpi=120)
+
+
+def add_parser(sub, name, helptext):
+    p = sub.add_parser(name, help=helptext)
+    p.add_argument("--quick", action="store_true", help="one run, fewer settings, shorter runs")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=lambda a: study(a.out, a.quick) and 0)

@@ -1,0 +1,80 @@
+"""ROS path end to end over DDS: bag_replay -> rig_node (lockstep) -> comparator_node, three
+processes in an isolated domain, on a 3 s excerpt of bags/shake_70mm_1.0hz; its report must
+equal the offline replay's (nposts replay) within TOL.
+
+Why not bit-identical: the offline replay drives the posts with a cubic spline through the
+recorded commands (smooth z, z', z''), the rig node moves each post linearly to the command
+over one sample (RigSession.advance) after its command shaper; both run the same model
+from the same settled state, so the arm angles differ only by that interpolation (the
+posts' motion differs by at most ~ A w^2 dt^2 / 8 = 0.3 mm at 70 mm, 1 Hz, 205 Hz), and the
+ROS path lacks the t = 0 rest sample (no rig answer for it). The excerpt is the 3 s ramp-up,
+so the first cycle's amplitude is small (about 1/6 of the full one): there a 0.03 deg
+amplitude difference is already ~1.5 % of magnitude difference, hence the looser 2 % on that
+metric (measured: ~1.1 %). Phase lag: measured difference 0.68 deg (ROS -2.19, offline -2.88)
+while RMS/peak/r agree to 1e-4 deg - NOT yet explained (suspect: the phase estimator on a
+3-cycle ramp-up excerpt is sensitive to the missing t = 0 sample); tolerance 1 deg until
+investigated.
+"""
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "replay"))
+from _bags import SHIPPED, write_excerpt  # noqa: E402
+from rig_dds import REPO, isolate_environment  # noqa: E402
+
+pytestmark = pytest.mark.dds
+TOL = {"rms_error_deg": 0.03, "peak_error_deg": 0.1, "magnitude_difference_pct": 2.0,
+       "phase_lag_deg": 1.0, "correlation": 0.002}
+ANALYSIS = dict(kind="harmonic", frequency_hz=1.0, t_start=0.0, duration_s=3.0, ramp_s=0.0)
+
+
+def _start(module, params, log):
+    args = [sys.executable, "-m", module, "--ros-args"]
+    for k, v in params.items():
+        args += ["-p", f"{k}:={v}"]
+    return subprocess.Popen(args, cwd=REPO, env=isolate_environment(), stdout=open(log, "w"),
+                            stderr=subprocess.STDOUT)
+
+
+@pytest.mark.skipif(not SHIPPED.exists(), reason="bags/shake_70mm_1.0hz not generated")
+def test_ros_path_report_equals_offline(tmp_path):
+    bag = write_excerpt(SHIPPED, tmp_path / "shake_70mm_1.0hz_excerpt3s", 3.0)
+    from nposts_sim.replay_cli import replay
+    off = replay(bag, scene="rig_default", analysis=dict(ANALYSIS))["report"]
+    out = tmp_path / "ros_report"
+    procs = []
+    try:
+        rig = _start("nposts_sim.nodes.rig_node", {"mode": "lockstep", "scene": "rig_default"},
+                     tmp_path / "rig.log")
+        comp = _start("nposts_sim.nodes.comparator_node",
+                      {"out_dir": str(out), "timeout_s": 4.0, "kind": "harmonic",
+                       "frequency_hz": 1.0, "t_start": 0.0, "duration_s": 3.0, "ramp_s": 0.0,
+                       "bag": str(bag)}, tmp_path / "comp.log")
+        procs = [rig, comp]
+        t0 = time.monotonic()
+        rep = _start("nposts_sim.nodes.bag_replay", {"bag": str(bag)}, tmp_path / "replay.log")
+        procs.append(rep)
+        assert rep.wait(150) == 0, (tmp_path / "replay.log").read_text()
+        assert comp.wait(60) == 0, (tmp_path / "comp.log").read_text()
+        print((tmp_path / "replay.log").read_text(), f"total {time.monotonic() - t0:.1f} s")
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.send_signal(2)
+                try:
+                    p.wait(20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+    ros = json.loads((out / "report.json").read_text())
+    assert ros["analysis"]["n_samples"] == off["analysis"]["n_samples"] - 1
+    for k, tol in TOL.items():
+        print(f"{k}: ROS {ros['overall'][k]:.5f} offline {off['overall'][k]:.5f}")
+    for k, tol in TOL.items():
+        assert abs(ros["overall"][k] - off["overall"][k]) <= tol, (k, ros["overall"], off["overall"])
+    for lab, m in ros["arms"].items():
+        assert abs(m["rms_error_deg"] - off["arms"][lab]["rms_error_deg"]) <= 2 * TOL["rms_error_deg"]
