@@ -31,13 +31,17 @@ def rig():
 
 
 def _drive(rig, profile):
-    """profile (n,12) post targets per sample, via the envelope shaper; returns samples."""
+    """profile (n,12) post targets per sample, via the envelope shaper; returns the samples
+    and sets rig.run_max_pen, the largest penetration over the whole drive."""
     shaper = CommandShaper(rig.envelope, SAMPLE)
     rig.reset()
     out = []
+    pen = 0.0
     for z in profile:
         out.append(rig.advance(shaper.step(z).copy()))
         assert np.isfinite(out[-1].arm_angle).all()
+        pen = max(pen, rig.diagnostics()["max_penetration_m"])
+    rig.run_max_pen = pen
     return out
 
 
@@ -48,8 +52,7 @@ def test_a_post_dropped_faster_than_gravity_lets_its_wheel_leave_and_land(rig):
     prof[150:, 5] = 0.0                       # and comes back up
     out = _drive(rig, prof)
     cs = rig.sim.cs
-    pen = rig.diagnostics()["max_penetration_m"]
-    assert pen < MAX_PEN
+    assert rig.run_max_pen < MAX_PEN
     # the 30 m/s^2 envelope exceeds gravity: the wheel separated from the pan on the way down
     z = np.array([s.post_force[5] for s in out])
     assert z.min() == pytest.approx(0.0, abs=1.0)   # no load on the post while in the air
@@ -62,7 +65,7 @@ def test_all_posts_dropped_at_once_stay_stable_and_land(rig):
     prof = np.zeros((n, 12))
     prof[10:120] = -0.15
     out = _drive(rig, prof)
-    assert rig.diagnostics()["max_penetration_m"] < MAX_PEN
+    assert rig.run_max_pen < MAX_PEN
     assert abs(rig.diagnostics()["energy_ratio"] - 1.0) < 0.05
     assert sum(out[-1].post_force) == pytest.approx(sum(out[0].post_force), rel=0.05)
 
@@ -163,6 +166,7 @@ def test_random_commands_inside_the_envelope_never_blow_up(rig, targets, hold):
     prof = np.repeat(np.array(targets), hold, axis=0)
     _drive(rig, prof)
     d = rig.diagnostics()
+    d["max_penetration_m"] = rig.run_max_pen
     # arbitrary 125 mm post steps (shaped to the envelope) land wheels hard and press them
     # onto the stops: the bound is the contact's capture depth d_max = 50 mm, beyond which a
     # point would no longer be caught (measured up to 26 mm)
