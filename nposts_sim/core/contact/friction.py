@@ -72,12 +72,13 @@ def asperity_3(pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, k_a, f_max,
     cx = -g * vtx; cy = -g * vty; cz = -g * vtz
     p = g * sp * sp
     fx = sx + cx; fy = sy + cy; fz = sz + cz
-    fm = math.sqrt(fx * fx + fy * fy + fz * fz)
+    fm = math.hypot(math.hypot(fx, fy), fz)  # scaled: no underflow for tiny forces
     if fm > f_max:
         s = f_max / fm
         fx *= s; fy *= s; fz *= s
         tx = fx - cx; ty = fy - cy; tz = fz - cz
-        if tx * fx + ty * fy + tz * fz <= 0.0:  # rounding only (theory: f_s'.f >= 0)
+        q = 1.0 / f_max if f_max > 0.0 else 0.0   # scaled dot: no underflow for tiny forces
+        if (tx * q) * (fx * q) + (ty * q) * (fy * q) + (tz * q) * (fz * q) <= 0.0:  # rounding only
             tx = 0.0; ty = 0.0; tz = 0.0
             fx = cx; fy = cy; fz = cz
         # slipping: capped spring force x sliding speed (see asperity_1d)

@@ -321,20 +321,20 @@ def skin_motion(xf, xf0, p, sph_c, sph_r, s_root):
     return np.sqrt(c2) + sph_r[s_root] * np.sqrt(0.5 * f2)
 
 
-@njit(cache=True, inline="always")
-def pair_claims(cm, cs, p, x, R):
-    """Claims of pair p at the current pose (sets cs.xf): from the candidate list if skin > 0,
+@njit(cache=True)
+def pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root, d_max_, skin_,
+                xf, cand, n_cand, cand_xf, counters, pts, sph_c, sph_r, sph_child, sph_pt,
+                verts, polys, normals, s_poly0, s_box_root, box_min, box_max, box_child,
+                box_poly, use_tree, best_d, best_poly, bits, stack):
+    """Claims of pair p at the current pose (sets xf): from the candidate list if skin > 0,
     the list is valid and the motion bound since its build is <= skin / 2, else by a full search
     (which rebuilds the list when skin > 0). Returns (kmin, kmax) as search_pair.
-    Inlined into contact_pass (binds the members it needs; the helpers get plain arrays)."""
-    ms = cm.pr_master[p]; ss = cm.pr_slave[p]
-    mb = cm.m_body[ms]; sb = cm.s_body[ss]
-    p0 = cm.m_pt0[ms]; s_root = cm.m_sph_root[ms]
-    d_max = cm.d_max[p]; skin = cm.skin[p]
-    xf = cs.xf; cand = cs.cand; n_cand = cs.n_cand; cand_xf = cs.cand_xf; counters = cs.counters
-    pts = cm.pts; sph_c = cm.sph_c; sph_r = cm.sph_r
-    verts = cm.verts; polys = cm.polys; normals = cm.normals
-    best_d = cs.best_d; best_poly = cs.best_poly; bits = cs.bits
+    Takes plain arrays: passing the ContactModel/State tuples would cost a reference count
+    per member per call (see nposts_sim/core/config.py)."""
+    ms = pr_master[p]; ss = pr_slave[p]
+    mb = m_body[ms]; sb = s_body[ss]
+    p0 = m_pt0[ms]; s_root = m_sph_root[ms]
+    d_max = d_max_[p]; skin = skin_[p]
     _set_xform(xf, x, R, mb, sb)
     cap = 0; c0 = 0
     if skin > 0.0:
@@ -345,10 +345,10 @@ def pair_claims(cm, cs, p, x, R):
             counters[CNT_CAND] += 1
             counters[CNT_TESTS] += nc
             return cand_claims(pts, p0, xf, verts, polys, normals, d_max, cand, c0, nc, best_d, best_poly, bits)
-    kmin, kmax, nc = search_pair(p0, cm.m_pt0[ms + 1], cm.s_poly0[ss], cm.s_poly0[ss + 1], s_root,
-                                 cm.s_box_root[ss], d_max, cm.use_tree, pts, sph_c, sph_r, cm.sph_child,
-                                 cm.sph_pt, cm.box_min, cm.box_max, cm.box_child, cm.box_poly, verts, polys,
-                                 normals, xf, best_d, best_poly, bits, cs.stack, counters, skin, cand, c0, cap)
+    kmin, kmax, nc = search_pair(p0, m_pt0[ms + 1], s_poly0[ss], s_poly0[ss + 1], s_root,
+                                 s_box_root[ss], d_max, use_tree, pts, sph_c, sph_r, sph_child,
+                                 sph_pt, box_min, box_max, box_child, box_poly, verts, polys,
+                                 normals, xf, best_d, best_poly, bits, stack, counters, skin, cand, c0, cap)
     counters[CNT_FULL] += 1
     if skin > 0.0:
         if nc > cap:
@@ -363,7 +363,12 @@ def pair_claims(cm, cs, p, x, R):
 
 @njit(cache=True)
 def _pair_claims_py(cm, cs, p, x, R):
-    return pair_claims(cm, cs, p, x, R)
+    return pair_claims(p, x, R, cm.pr_master, cm.pr_slave, cm.m_body, cm.s_body, cm.m_pt0,
+                       cm.m_sph_root, cm.d_max, cm.skin, cs.xf, cs.cand, cs.n_cand, cs.cand_xf,
+                       cs.counters, cm.pts, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.verts,
+                       cm.polys, cm.normals, cm.s_poly0, cm.s_box_root, cm.box_min, cm.box_max,
+                       cm.box_child, cm.box_poly, cm.use_tree, cs.best_d, cs.best_poly, cs.bits,
+                       cs.stack)
 
 
 @njit(cache=True)
@@ -428,12 +433,20 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
     bits = cs.bits
     stack = cs.stack
     xf = cs.xf
+    skin = cm.skin
+    cand = cs.cand
+    n_cand = cs.n_cand
+    cand_xf = cs.cand_xf
     e_tot = 0.0; p_tot = 0.0; pen = 0.0; n_tot = 0
     for p in range(pr_master.shape[0]):
         ms = pr_master[p]; ss = pr_slave[p]
         mb = m_body[ms]; sb = s_body[ss]
         i0 = m_pt0[ms]
-        kmin, kmax = pair_claims(cm, cs, p, x, R)
+        kmin, kmax = pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root,
+                                 d_max, skin, xf, cand, n_cand, cand_xf, counters, pts, sph_c,
+                                 sph_r, sph_child, sph_pt, verts, polys, normals, s_poly0,
+                                 s_box_root, box_min, box_max, box_child, box_poly, use_tree,
+                                 best_d, best_poly, bits, stack)
         q0 = pr_pp0[p]
         if commit:
             # release the points that left contact (their anchors restart at the next touch)

@@ -1,4 +1,5 @@
 """Asperity friction: stick without drift, slide at mu N, anchor reset, dissipation >= 0."""
+import math
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
@@ -43,7 +44,9 @@ def test_dissipation_nonnegative(u, ud, a, k, fmax, vs, dt):
     pc = np.array([u, 0.3 * u, 0.0]); vt = np.array([ud, -ud, 0.0]); an = np.array([a, 0.0, 0.0])
     fo = np.zeros(3); ao = np.zeros(3)
     e, p = asperity_vec(pc, vt, an, np.array([0.0, 0.0, 1.0]), k, fmax, vs, dt, fo, ao)
-    assert np.linalg.norm(fo) <= fmax * (1 + 1e-12) and e >= 0.0 and p >= -1e-9 * (1 + np.linalg.norm(fo) * abs(ud))
+    # norm by hypot: np.linalg.norm squares its input and loses precision for |f| < 1e-154
+    fn = math.hypot(math.hypot(fo[0], fo[1]), fo[2])
+    assert fn <= fmax * (1 + 1e-12) and e >= 0.0 and p >= -1e-9 * (1 + fn * abs(ud))
 
 
 def _block(mu=0.6, k_a=1e8, v_s=0.05):
