@@ -261,10 +261,8 @@ def our_sessions():
     return ref, dflt
 
 
-def our_run(sess, spec, duration=None):
+def our_run(sess, spec):
     from nposts_sim.rig.runner import arm_series, simulate
-    if duration is not None:
-        spec = spec._replace(duration_s=duration) if spec.is_ramp else spec
     res = simulate(sess, spec)
     s = arm_series(sess, res)
     return s["t"], s["theta"]
@@ -333,10 +331,9 @@ def main():
 
     rows = []
     for name in RUNS:
-        spec = run_by_name(name)
-        dur = 6.0 if a.quick else spec.duration_s
+        spec = _cut(run_by_name(name), 6.0) if a.quick else run_by_name(name)
+        dur = spec.duration_s
         # reference (ours, converged) and our default; warm-up run first (JIT), then timed
-        t_ref, th_ref = None, None
         t0 = time.perf_counter()
         t_ref, th_ref = _ours_cut(ref_sess, spec, dur)
         ref_wall = time.perf_counter() - t0
@@ -384,11 +381,18 @@ def main():
     print(f"(written {OUT / f'mujoco_peer{tag}.json'} and .png)")
 
 
+def _cut(spec, dur):
+    """A shorter version of a run for --quick (the same spec then drives every model):
+    harmonic: dur s with 1.5 s envelope ramps; ramp: the first dur s (rise, dwell cut short)."""
+    if spec.is_harmonic:
+        return spec._replace(name=spec.name, duration_s=dur, env_ramp_s=min(spec.env_ramp_s, 1.5))
+    return spec._replace(duration_s=dur, dwell_s=min(spec.dwell_s, dur - spec.lead_s - 2 * spec.rise_s - 0.5),
+                         tail_s=0.5)
+
+
 def _ours_cut(sess, spec, dur):
-    """Our run over [0, dur] (the full run when dur is its duration)."""
-    if dur < spec.duration_s:
-        spec = spec._replace(duration_s=dur) if not spec.is_harmonic else spec._replace(
-            duration_s=dur, env_ramp_s=min(spec.env_ramp_s, dur / 2))
+    """Our run over [0, dur] (spec.duration_s == dur)."""
+    assert abs(spec.duration_s - dur) < 1e-12
     return our_run(sess, spec)
 
 
