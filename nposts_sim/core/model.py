@@ -74,6 +74,7 @@ State = namedtuple("State", [
     "pin_gap",             # (npin,) constraint violation |v| (m), corrector pass
     "rs_anchor",           # (nrs,) friction asperity anchor angle (rad)
     "rs_out",              # (nrs,4) theta, rate, torque (total), friction moment
+    "rs_tmp",              # (nrs,5) this pass's theta, rate, axis (world): spring -> damper
     "E",                   # (NE,) energies (J), see ENERGY_NAMES
     "P",                   # (2,2) per pass: dissipated power, external power (W)
     "Rinc", "Rtmp",        # (3,3) scratch
@@ -89,7 +90,7 @@ def empty_state(nb, npr, npin, nrs):
         x=z3(nb), v=z3(nb), a0=z3(nb), R=eye.copy(), w=z3(nb), dw0=z3(nb),
         xl=z3(nb), vl=z3(nb), Rl=eye.copy(), wl=z3(nb), F=z3(nb), T=z3(nb),
         pr_s=z3(npr), pr_f=np.zeros(npr), pin_gap=np.zeros(npin),
-        rs_anchor=np.zeros(nrs), rs_out=np.zeros((nrs, 4)),
+        rs_anchor=np.zeros(nrs), rs_out=np.zeros((nrs, 4)), rs_tmp=np.zeros((nrs, 5)),
         E=np.zeros(NE), P=np.zeros((2, 2)), Rinc=np.eye(3), Rtmp=np.eye(3),
         t=np.zeros(1), status=np.zeros(4, dtype=np.int64))
 

@@ -49,7 +49,7 @@ def joint_angle(b1, b2, a1, u1, u2, th0, e, R, w):
 @njit(**JIT)
 def rotspring_forces(b1s, b2s, a1, u1, u2, th0, kx, ky, kc, kn,
                      fm_, fk_, fvs_, lo, hi, sk, friction, stops,
-                     R, w, T, anchor, out, corrector):
+                     R, w, T, anchor, out, tmp, corrector):
     """Torque table, friction and stop springs. Returns (potential energy, dissipated power,
     slip work of this pass). Damping (table and stops) is applied by rotdamper_forces."""
     epot = 0.0
@@ -59,6 +59,11 @@ def rotspring_forces(b1s, b2s, a1, u1, u2, th0, kx, ky, kc, kn,
         b1 = b1s[e]
         b2 = b2s[e]
         theta, rate, a0, a1_, a2 = joint_angle(b1, b2, a1, u1, u2, th0, e, R, w)
+        tmp[e, 0] = theta
+        tmp[e, 1] = rate
+        tmp[e, 2] = a0
+        tmp[e, 3] = a1_
+        tmp[e, 4] = a2
         n = kn[e]
         mom = 0.0
         if n >= 2:
@@ -104,15 +109,20 @@ def rotspring_forces(b1s, b2s, a1, u1, u2, th0, kx, ky, kc, kn,
 
 
 @njit(**JIT)
-def rotdamper_forces(b1s, b2s, a1, u1, u2, th0, dx, dy, dn, implicit, lo, hi, sk, sc,
-                     damping, stops, free, Ii, I, dt, R, w, T, out, corrector):
+def rotdamper_forces(b1s, b2s, dx, dy, dn, implicit, lo, hi, sk, sc,
+                     damping, stops, free, Ii, I, dt, R, w, T, out, tmp, corrector):
     """Damping of every rotational element (table + stop damping). Runs after all other
-    forces of the pass. Returns the dissipated power."""
+    forces of the pass, reading the angle, rate and axis rotspring_forces left in tmp.
+    Returns the dissipated power."""
     pdiss = 0.0
     for e in range(b1s.shape[0]):
         b1 = b1s[e]
         b2 = b2s[e]
-        theta, rate, a0, a1_, a2 = joint_angle(b1, b2, a1, u1, u2, th0, e, R, w)
+        theta = tmp[e, 0]
+        rate = tmp[e, 1]
+        a0 = tmp[e, 2]
+        a1_ = tmp[e, 3]
+        a2 = tmp[e, 4]
         mn = 0.0
         c = 0.0
         if damping and dn[e] >= 2:

@@ -187,7 +187,7 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
                 e, p, slip = rotspring_forces(
                     m.rs_b1, m.rs_b2, m.rs_a1, m.rs_u1, m.rs_u2, m.rs_th0, m.rs_kx, m.rs_ky,
                     m.rs_kc, m.rs_kn, m.rs_fm, m.rs_fk, m.rs_fvs, m.rs_lo, m.rs_hi, m.rs_sk,
-                    friction, stops, R, w, T, s.rs_anchor, s.rs_out, commit)
+                    friction, stops, R, w, T, s.rs_anchor, s.rs_out, s.rs_tmp, commit)
                 espring += e
                 pdiss += p
                 E[E_DISS] += slip
@@ -198,9 +198,9 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
             if rotsprings and (damping or stops):
                 # last: the implicit form needs every other torque of the pass
                 pdiss += rotdamper_forces(
-                    m.rs_b1, m.rs_b2, m.rs_a1, m.rs_u1, m.rs_u2, m.rs_th0, m.rs_dx, m.rs_dy,
-                    m.rs_dn, m.rs_dimp, m.rs_lo, m.rs_hi, m.rs_sk, m.rs_sc, damping, stops, free,
-                    inv_inertia, inertia, dt, R, w, T, s.rs_out, commit)
+                    m.rs_b1, m.rs_b2, m.rs_dx, m.rs_dy, m.rs_dn, m.rs_dimp, m.rs_lo, m.rs_hi,
+                    m.rs_sk, m.rs_sc, damping, stops, free, inv_inertia, inertia, dt, R, w, T,
+                    s.rs_out, s.rs_tmp, commit)
             if not corrector or probe:
                 # energy bookkeeping at the state the predictor's forces see: the step-start
                 # state, i.e. the previous step's end state (every term one and the same state)

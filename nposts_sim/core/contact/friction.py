@@ -14,6 +14,10 @@ import math
 from numba import njit
 
 
+
+# a friction capacity below this (N) is zero: subnormal arithmetic cannot hold the cap
+TINY_FORCE = 1e-290
+
 @njit(cache=True)
 def asperity_1d(u, u_dot, anchor, k_a, f_max, v_s, dt=0.0):
     """1-D asperity friction (also used for joint friction).
@@ -22,6 +26,8 @@ def asperity_1d(u, u_dot, anchor, k_a, f_max, v_s, dt=0.0):
     N m/rad), f_max >= 0 breakaway force/moment, v_s > 0 saturation rate, dt step (s, optional).
     Returns (force on the u side, new_anchor, spring_energy, dissipated_power).
     """
+    if f_max < TINY_FORCE:
+        f_max = 0.0
     if v_s > 0.0 and abs(u_dot) < v_s:
         fc = -f_max * u_dot / v_s
     else:
@@ -56,6 +62,8 @@ def asperity_3(pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, k_a, f_max,
     Returns (fx, fy, fz, ax', ay', az', spring_energy J, dissipated_power W): the tangential force
     on the moving side and the new anchor.
     """
+    if f_max < TINY_FORCE:
+        f_max = 0.0
     ux = pcx - ax; uy = pcy - ay; uz = pcz - az
     un = ux * nx + uy * ny + uz * nz
     ux -= un * nx; uy -= un * ny; uz -= un * nz
