@@ -11,7 +11,7 @@ Kernels take plain arrays: see config.py on why tuples are not passed down.
 from numba import njit
 
 from .config import JIT_INLINE
-from .rotation import incremental_rotation
+from .rotation import incremental_rotation, torque_residual
 
 
 @njit(**JIT_INLINE)
@@ -45,15 +45,7 @@ def integrate_pass(inv_mass, I, Ii, rigid, free, dt, x, v, a0, R, w, dw0,
             v[b, i] = vn
         if rigid[b] == 0:
             continue
-        w0 = w[b, 0]
-        w1 = w[b, 1]
-        w2 = w[b, 2]
-        L0 = I[b, 0, 0] * w0 + I[b, 0, 1] * w1 + I[b, 0, 2] * w2
-        L1 = I[b, 1, 0] * w0 + I[b, 1, 1] * w1 + I[b, 1, 2] * w2
-        L2 = I[b, 2, 0] * w0 + I[b, 2, 1] * w1 + I[b, 2, 2] * w2
-        r0 = T[b, 0] - (w1 * L2 - w2 * L1)
-        r1 = T[b, 1] - (w2 * L0 - w0 * L2)
-        r2 = T[b, 2] - (w0 * L1 - w1 * L0)
+        r0, r1, r2 = torque_residual(I, w, T, b)
         d0 = Ii[b, 0, 0] * r0 + Ii[b, 0, 1] * r1 + Ii[b, 0, 2] * r2
         d1 = Ii[b, 1, 0] * r0 + Ii[b, 1, 1] * r1 + Ii[b, 1, 2] * r2
         d2 = Ii[b, 2, 0] * r0 + Ii[b, 2, 1] * r1 + Ii[b, 2, 2] * r2

@@ -5,7 +5,7 @@ All functions take/return plain floats or small arrays; no allocation in the hot
 import numpy as np
 from numba import njit
 
-from .config import JIT, JIT_INLINE
+from .config import JIT_INLINE
 
 
 @njit(**JIT_INLINE)
@@ -94,3 +94,16 @@ def orthonormality_error(R):
     """max |R^T R - I| over bodies (numpy, for tests and diagnostics)."""
     eye = np.eye(3)
     return float(np.max(np.abs(np.einsum("bji,bjk->bik", R, R) - eye))) if len(R) else 0.0
+
+
+@njit(**JIT_INLINE)
+def torque_residual(I, w, T, b):
+    """T - w x (I w) of body b in the body frame (the right side of eq 2), as a tuple."""
+    w0 = w[b, 0]
+    w1 = w[b, 1]
+    w2 = w[b, 2]
+    L0 = I[b, 0, 0] * w0 + I[b, 0, 1] * w1 + I[b, 0, 2] * w2
+    L1 = I[b, 1, 0] * w0 + I[b, 1, 1] * w1 + I[b, 1, 2] * w2
+    L2 = I[b, 2, 0] * w0 + I[b, 2, 1] * w1 + I[b, 2, 2] * w2
+    return (T[b, 0] - (w1 * L2 - w2 * L1), T[b, 1] - (w2 * L0 - w0 * L2),
+            T[b, 2] - (w0 * L1 - w1 * L0))

@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from .config import JIT, JIT_INLINE
-from .rotation import apply_moment, omega_world, to_body, to_world
+from .rotation import apply_moment, omega_world, to_body, to_world, torque_residual
 from .tables import table_eval, table_integral
 
 
@@ -180,15 +180,7 @@ def _relative_accel(b1, b2, a0, a1_, a2, free, Ii, I, R, w, T):
             continue
         # axis and torque residual in the body frame
         ab0, ab1, ab2 = to_body(R, b, a0, a1_, a2)
-        w0 = w[b, 0]
-        w1 = w[b, 1]
-        w2 = w[b, 2]
-        L0 = I[b, 0, 0] * w0 + I[b, 0, 1] * w1 + I[b, 0, 2] * w2
-        L1 = I[b, 1, 0] * w0 + I[b, 1, 1] * w1 + I[b, 1, 2] * w2
-        L2 = I[b, 2, 0] * w0 + I[b, 2, 1] * w1 + I[b, 2, 2] * w2
-        r0 = T[b, 0] - (w1 * L2 - w2 * L1)
-        r1 = T[b, 1] - (w2 * L0 - w0 * L2)
-        r2 = T[b, 2] - (w0 * L1 - w1 * L0)
+        r0, r1, r2 = torque_residual(I, w, T, b)
         q0 = Ii[b, 0, 0] * ab0 + Ii[b, 0, 1] * ab1 + Ii[b, 0, 2] * ab2
         q1 = Ii[b, 1, 0] * ab0 + Ii[b, 1, 1] * ab1 + Ii[b, 1, 2] * ab2
         q2 = Ii[b, 2, 0] * ab0 + Ii[b, 2, 1] * ab1 + Ii[b, 2, 2] * ab2

@@ -8,6 +8,7 @@ created) so the node can tell publishers apart; it is an ordinary rclpy Waitable
 by the node's executor like any subscription.
 """
 import ctypes
+import sys
 import ctypes.util
 
 from rcl_interfaces.msg import ParameterDescriptor
@@ -160,3 +161,35 @@ class GidSubscription(Waitable):
             self._node.remove_waitable(self)
             self._handle.destroy_when_not_in_use()  # buffer kept: an executor may still hold it
             self._handle = None
+
+
+def run_node(name, make, run=None, on_interrupt=None, args=None) -> int:
+    """The console-script body shared by the nodes: init, build, run, clean shutdown.
+
+    make() builds the node; run(node) -> exit code (default: spin until shutdown);
+    on_interrupt(node) -> exit code on SIGINT/SIGTERM (default 0). Bad parameters or input
+    (ValueError, NpostsError) print one line and exit 2; an error racing the shutdown of a
+    signal is not one."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    from nposts_sim.errors import NpostsError
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = make()
+        code = run(node) if run else (rclpy.spin(node) or 0)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = on_interrupt(node) if on_interrupt else 0
+    except (ValueError, NpostsError) as exc:
+        print(f"{name}: error: {exc}", file=sys.stderr)
+        code = 2
+    except Exception:
+        if rclpy.ok():
+            raise
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

@@ -21,7 +21,6 @@ import time
 
 import numpy as np
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -29,7 +28,7 @@ from std_msgs.msg import Float64MultiArray
 from msg_adapters.joint_state import joint_state_msg
 from msg_adapters.post_commands import msg_from_post_z
 
-from ._common import COMMAND_QOS, STATE_QOS, declare_parameter_table
+from ._common import COMMAND_QOS, STATE_QOS, declare_parameter_table, run_node
 
 PARAMETERS = {
     "bag": ("", "rosbag2 directory (or .mcap / .db3 file) to play"),
@@ -129,23 +128,8 @@ class BagReplay(Node):
 
 
 def main(args=None) -> int:
-    from nposts_sim.errors import NpostsError
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = BagReplay()
-        code = node.play()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        code = 130
-    except (ValueError, NpostsError) as exc:
-        print(f"bag_replay: error: {exc}", file=sys.stderr)
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node("bag_replay", BagReplay, run=lambda node: node.play(),
+                    on_interrupt=lambda node: 130, args=args)
 
 
 if __name__ == "__main__":

@@ -22,17 +22,16 @@ import time
 
 import numpy as np
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from msg_adapters.diagnostics import ERROR, OK, WARN, diagnostic_array, status_msg
+from msg_adapters.diagnostics import OK, WARN, diagnostic_array, status_msg
 from msg_adapters.joint_state import arrays_from_joint_state
 
-from ._common import DIAGNOSTICS_QOS, declare_parameter_table
+from ._common import DIAGNOSTICS_QOS, declare_parameter_table, run_node
 
 PARAMETERS = {
     "lab_arms_topic": ("/lab/road_arm_states", "JointState in, measured"),
@@ -245,27 +244,20 @@ class Comparator(Node):
             self.create_timer(0.3, lambda: rclpy.try_shutdown(context=self.context))
 
 
+def _finish_on_interrupt(node):
+    if node is not None and not node.finished and node.pairs:
+        node.finish()
+    return 0
+
+
+def _spin(node):
+    rclpy.spin(node)
+    return 1 if node.finished and not node.report else 0
+
+
 def main(args=None) -> int:
-    from nposts_sim.errors import NpostsError
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = Comparator()
-        rclpy.spin(node)
-        if node.finished and not node.report:
-            code = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        if node is not None and not node.finished and node.pairs:
-            node.finish()
-    except (ValueError, NpostsError) as exc:
-        print(f"comparator_node: error: {exc}", file=sys.stderr)
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node("comparator_node", Comparator, run=_spin, on_interrupt=_finish_on_interrupt,
+                    args=args)
 
 
 if __name__ == "__main__":

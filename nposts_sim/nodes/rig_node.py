@@ -10,8 +10,6 @@ import sys
 import time
 
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
@@ -30,7 +28,7 @@ from msg_adapters.post_commands import post_z_from_msg
 from msg_adapters.stamps import clock_msg, time_s
 
 from ._common import (CLOCK_QOS, COMMAND_QOS, DIAGNOSTICS_QOS, MARKER_QOS, STATE_QOS,
-                      GidSubscription, declare_parameter_table, gid_hex)
+                      GidSubscription, declare_parameter_table, gid_hex, run_node)
 
 MODES = ("realtime", "fast", "lockstep")
 
@@ -436,25 +434,7 @@ class RigNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = RigNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:
-        if rclpy.ok():  # a real error; a publish racing SIGINT/SIGTERM shutdown is not one
-            raise
-    except ValueError as exc:
-        print(f"rig_node: {exc}", file=sys.stderr)
-        code = 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node("rig_node", RigNode, args=args)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from nposts_sim.core import model as M
 from nposts_sim.simulator import Simulator
 
 from .envelope import load_envelope

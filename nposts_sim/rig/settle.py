@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 
-from nposts_sim.core import model as M
 
 RESET_EVERY_S = 0.5
 MAX_TIME_S = 6.0

@@ -262,7 +262,6 @@ def _rotational_arrays(rss, B, inv_I_world, eff, limit, free):
         out["rs_dy"][i, :len(dx)] = dy
         l1 = float(a @ inv_I_world[i1] @ a) if free[i1] else 0.0
         l2 = float(a @ inv_I_world[i2] @ a) if free[i2] else 0.0
-        lam = l1 + l2
         k = float(np.max(np.abs(np.diff(ky) / np.diff(kx)))) if len(kx) > 1 else 0.0
         c = 0.0
         if "damping" in eff:

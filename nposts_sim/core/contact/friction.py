@@ -53,7 +53,7 @@ def asperity_1d(u, u_dot, anchor, k_a, f_max, v_s, dt=0.0):
     return f, new_anchor, e, p
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def asperity_3(pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, k_a, f_max, v_s, dt):
     """Vector asperity friction on scalars (the contact kernel's form: no arrays, no views).
 

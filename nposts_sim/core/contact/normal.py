@@ -2,7 +2,7 @@
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def normal_force(area, k_p, c_p, s_p, d, d_dot):
     """F_normal = A k_p d + A c_p d_dot (d_dot >= 0) or A s_p c_p d_dot (d_dot < 0), clamped >= 0.
 
