@@ -189,10 +189,10 @@ class Commander:
         msg = self.msg_type()
         msg.data = [float(x) for x in z]
         with self.lock:
-            t = time.monotonic_ns()
+            t, t_real = time.monotonic_ns(), time.time_ns()
             self.pub.publish(msg)
             self.sent += 1
-        return t
+        return t, t_real
 
     def start(self):
         self._thread.start()
@@ -321,15 +321,14 @@ def realtime(duration: float, n_steps: int, logdir: Path) -> dict:
         lat = []
         for _ in range(n_steps):
             time.sleep(0.25 + rng.uniform(0.0, PERIOD))   # random phase against the node's ticks
-            before = posts.last()
-            z_before = before[4]
+            z_before = posts.last()[4]
             level = STEP_M if level == 0.0 else 0.0
-        # publish once now (and keep publishing it from the thread); then the first post state
-        # that left the previous level
+            # publish once now (and keep publishing it from the thread); then find the first
+            # post state that left the previous level
             target = np.full(12, level)
             n_before = len(posts)
             seen_stamp = posts.last()[1]
-            t_pub = cmd.publish_now(target)
+            t_pub, t_pub_real = cmd.publish_now(target)
             cmd.source = (lambda v: (lambda: v))(target)
             hit = None
             end = time.monotonic() + 2.0
@@ -344,17 +343,18 @@ def realtime(duration: float, n_steps: int, logdir: Path) -> dict:
                 continue
             lat.append({"samples": int(round((hit[1] - seen_stamp) / PERIOD_NS)),
                         "wall_ms": (hit[0] - t_pub) / 1e6,
-                        "dds_wall_ms": (hit[3] - (t_pub - time.monotonic_ns() + time.time_ns())) / 1e6
-                        if hit[3] else None})
+                        "dds_wall_ms": (hit[3] - t_pub_real) / 1e6 if hit[3] else None})
         cmd.stop()
         ok = [x for x in lat if x["samples"] is not None]
         s = [x["samples"] for x in ok]
         w = [x["wall_ms"] for x in ok]
+        wd = [x["dds_wall_ms"] for x in ok if x["dds_wall_ms"] is not None]
         r2 = {"steps": n_steps, "detected": len(ok), "step_m": STEP_M,
               "samples_median": statistics.median(s) if s else None, "samples_max": max(s) if s else None,
               "samples_hist": {str(v): s.count(v) for v in sorted(set(s))},
               "wall_ms_median": statistics.median(w) if w else None, "wall_ms_max": max(w) if w else None,
-              "wall_ms_min": min(w) if w else None, "per_step": lat}
+              "wall_ms_min": min(w) if w else None,
+              "dds_received_ms_median": statistics.median(wd) if wd else None, "per_step": lat}
         return {"realtime": r1, "latency": r2}
     finally:
         client.close()
@@ -372,16 +372,20 @@ def offline_rtf(sim_s: float, repeats: int) -> dict:
     def run(n_samples):
         sess.reset()
         shaper.reset()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for k in range(1, n_samples + 1):
             z = shaper.step(np.clip(harmonic(k * PERIOD), -0.15, 0.15)).copy()
             sess.advance(z, 1)
-        return time.perf_counter() - t0
+        return time.perf_counter() - t0, time.process_time() - c0
 
     run(int(0.5 * RATE_HZ))                                # warm-up (JIT / caches)
-    walls = [run(n) for _ in range(repeats)]
+    runs = [run(n) for _ in range(repeats)]
+    walls = [w for w, _ in runs]
     rtfs = [n * PERIOD / w for w in walls]
-    return {"sim_s": n * PERIOD, "walls_s": walls, "rtfs": rtfs, "rtf_median": statistics.median(rtfs)}
+    cpu_rtfs = [n * PERIOD / c for _, c in runs]
+    return {"sim_s": n * PERIOD, "walls_s": walls, "rtfs": rtfs, "rtf_median": statistics.median(rtfs),
+            "rtf_per_cpu_s_median": statistics.median(cpu_rtfs),
+            "cpu_fraction_median": statistics.median([c / w for w, c in runs])}
 
 
 def fast(duration: float, windows: int, logdir: Path) -> dict:
@@ -425,7 +429,8 @@ def fast(duration: float, windows: int, logdir: Path) -> dict:
             if m.sum() > 1:
                 win.append((t_sim[m][-1] - t_sim[m][0]) / (t_wall[m][-1] - t_wall[m][0]))
         rtfs = [float(v["rtf"]) for v in diag.between(w0 + 1.0, w1) if "rtf" in v]
-        return {"duration_s": w1 - w0, "rtf_overall": overall, "rtf_windows": win,
+        return {"duration_s": w1 - w0, "rtf_overall": overall,
+                "rtf_per_cpu_s": (t_sim[-1] - t_sim[0]) / (c1 - c0) if c1 > c0 else float("nan"), "rtf_windows": win,
                 "rtf_median": statistics.median(win), "node_rtf_diag_median":
                 statistics.median(rtfs) if rtfs else float("nan"),
                 "clock_msgs": len(rows), "arm_state_gaps": stamp_gaps([r[1] for r in arows]),
@@ -493,15 +498,20 @@ def main():
               f"{'MET' if r2['samples_median'] is not None and r2['samples_median'] <= 1 else 'NOT MET'} median)")
         if r2["wall_ms_median"] is not None:
             print(f"  wall clock publish -> first showing state in client: median {r2['wall_ms_median']:.2f} ms, "
-                  f"min {r2['wall_ms_min']:.2f}, max {r2['wall_ms_max']:.2f} ms")
+                  f"min {r2['wall_ms_min']:.2f}, max {r2['wall_ms_max']:.2f} ms"
+                  + (f" (to DDS reception of that state: median {r2['dds_received_ms_median']:.2f} ms)"
+                     if r2["dds_received_ms_median"] is not None else ""))
         print(f"\n[3] fast mode vs offline (same scene, same harmonic; offline = shaper + "
               f"RigSession.advance per sample, no ROS) ...", flush=True)
         off = offline_rtf(a.offline_s, a.offline_repeats)
         print(f"  offline: {off['sim_s']:.1f} s sim x {a.offline_repeats}: RTF "
-              f"{', '.join(f'{v:.2f}' for v in off['rtfs'])} -> median {off['rtf_median']:.2f}", flush=True)
+              f"{', '.join(f'{v:.2f}' for v in off['rtfs'])} -> median {off['rtf_median']:.2f} "
+              f"(CPU {off['cpu_fraction_median'] * 100:.0f} % of wall)", flush=True)
         fa = fast(a.fast_duration, 5, logdir)
         ratio = fa["rtf_median"] / off["rtf_median"]
-        res.update({"offline": off, "fast": fa, "fast_over_offline": ratio})
+        cpu_ratio = fa["rtf_per_cpu_s"] / off["rtf_per_cpu_s_median"]
+        res.update({"offline": off, "fast": fa, "fast_over_offline": ratio,
+                    "fast_over_offline_per_cpu_s": cpu_ratio})
         print(f"  fast through ROS ({fa['duration_s']:.0f} s wall, /clock over wall time): RTF windows "
               f"{', '.join(f'{v:.2f}' for v in fa['rtf_windows'])} -> median {fa['rtf_median']:.2f} "
               f"(overall {fa['rtf_overall']:.2f}; node's own diagnostics median {fa['node_rtf_diag_median']:.2f}); "
@@ -509,6 +519,9 @@ def main():
         print(f"  arm states in fast mode: missed {fa['arm_state_gaps']['missed']} of "
               f"{fa['arm_state_gaps']['expected']}")
         print(f"  fast / offline = {ratio * 100:.0f} %  (target >= 80 %: {'MET' if ratio >= 0.8 else 'NOT MET'})")
+        print(f"  per CPU-second (sim s per CPU s of the solving process; removes time the node was "
+              f"preempted): fast {fa['rtf_per_cpu_s']:.2f} vs offline {off['rtf_per_cpu_s_median']:.2f} "
+              f"= {cpu_ratio * 100:.0f} %  (context only, the target is on wall-clock RTF)")
     res["machine"]["load_avg_end"] = os.getloadavg()
     print(f"\nload average at end {res['machine']['load_avg_end'][0]:.2f}; one run, shared 2-core machine: "
           f"treat the figures as indicative.")
