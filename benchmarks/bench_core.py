@@ -65,6 +65,8 @@ def main():
     per = {}
     base = m.eff.copy()
     m.par[M.PAR_ENERGY_BOUND] = 0.0
+    m.par[M.PAR_VMAX] = 1e12          # without joints the bodies fall freely: keep every step
+    m.par[M.PAR_WMAX] = 1e12
     for flag, name in ((M.EFF_RS_DAMPING, "damping"), (M.EFF_RS_STOPS, "stops"),
                        (M.EFF_RS_FRICTION, "friction"), (M.EFF_ROTSPRING, "torsion bars"),
                        (M.EFF_PINS, "joints"), (M.EFF_GRAVITY, "gravity")):
