@@ -159,6 +159,16 @@ def _pareto(path, table):
         ax.loglog(xs, ys, "o-", label=knob)
         for x, y, lab in zip(xs, ys, pts):
             ax.annotate(lab, (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    peer = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "mujoco_peer.json"
+    if peer.exists():                     # the MuJoCo peer on the same axes (same metric)
+        runs = json.loads(peer.read_text())["runs"]
+        names = sorted({v for r in runs.values() for v in r["variants"] if v.startswith("mujoco")})
+        xs = [np.median([r["variants"][n]["rtf"] for r in runs.values()]) for n in names]
+        ys = [np.mean([r["variants"][n]["rms_error_deg"] for r in runs.values()]) for n in names]
+        ax.loglog(xs, ys, "ks--", label="MuJoCo 4.0 peer (benchmarks/mujoco_peer.py)")
+        for x, y, n in zip(xs, ys, names):
+            ax.annotate(n.replace("mujoco_", ""), (x, y), fontsize=7, xytext=(3, -9),
+                        textcoords="offset points")
     ax.set_xlabel("real-time factor (higher is faster)")
     ax.set_ylabel("RMS road-arm angle error vs reference (deg)")
     ax.grid(True, which="both", alpha=0.3)
@@ -167,8 +177,18 @@ def _pareto(path, table):
     fig.savefig(path, dpi=120)
 
 
+def replot(out):
+    """Redraw the Markdown table and the plot from a saved study.json."""
+    out = Path(out)
+    table = json.loads((out / "study.json").read_text())
+    _markdown(out / "study.md", table)
+    _pareto(out / "pareto.png", table)
+    return 0
+
+
 def add_parser(sub, name, helptext):
     p = sub.add_parser(name, help=helptext)
     p.add_argument("--quick", action="store_true", help="one run, fewer settings, shorter runs")
+    p.add_argument("--replot", action="store_true", help="redraw table and plot from OUT/study.json")
     p.add_argument("--out", required=True)
-    p.set_defaults(func=lambda a: study(a.out, a.quick) and 0)
+    p.set_defaults(func=lambda a: replot(a.out) if a.replot else (study(a.out, a.quick) and 0))
