@@ -18,7 +18,7 @@ def _one(scene, spec, out, storage, plot):
     try:
         s = run_excitation(scene, spec, Path(out) / spec.name, storage=storage, plot=plot,
                            session=_SESSION[key])
-    except SolverInstability as exc:
+    except SolverInstability as exc:       # run_excitation has added where the wheels are
         return {"run": spec.name, "stable": False, "fault": str(exc)}
     return s
 

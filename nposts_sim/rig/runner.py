@@ -81,6 +81,22 @@ def summarize(session, spec, res, series, stable=True, fault=None):
     return s
 
 
+def left_the_rig(sess):
+    """'' or which wheels are off their pans (more than a wheel radius outside the pan's
+    footprint, or below its plate): a physical outcome the runaway check then stops."""
+    if sess is None:
+        return ""
+    b = sess.sim.built
+    x = sess.sim.state.x
+    off = []
+    for name in sess.post_names:
+        k = name[5:]
+        rel = x[b.body_names.index(f"wheel_{k}")] - x[b.body_names.index(f"post_{k}")]
+        if abs(rel[0]) > 0.45 + 0.35 or abs(rel[1]) > 0.20 + 0.35 or rel[2] < 0.0:
+            off.append(f"wheel {k} at ({rel[0]:+.2f}, {rel[1]:+.2f}, {rel[2]:+.2f}) m from its pan")
+    return "; ".join(off)
+
+
 def run_excitation(scene, run, out_dir, storage="mcap", plot=True, bag=True, progress=None,
                    session=None):
     """Simulate and write every output; returns the summary dict. An unstable run writes
@@ -96,8 +112,11 @@ def run_excitation(scene, run, out_dir, storage="mcap", plot=True, bag=True, pro
         setup_s = time.perf_counter() - t0
         res = simulate(sess, spec, progress=progress)
     except SolverInstability as exc:
+        where = left_the_rig(session or locals().get("sess"))
+        if where:
+            exc.args = (f"{exc}; the vehicle left the rig: {where}",) + exc.args[1:]
         summary = {"run": spec.name, "stable": False, "fault": str(exc), "fault_time_s": exc.time_s,
-                   "fault_element": exc.element}
+                   "fault_element": exc.element, "left_the_rig": where}
         (out / "summary.json").write_text(json.dumps(summary, indent=2))
         raise
     series = arm_series(sess, res)
