@@ -12,6 +12,11 @@ from nposts_sim.core.contact import dishpan, make_contact, wheel_pan_parameters,
 from .checks import Reader
 
 PAIR_KEYS = ("k_p", "c_p", "s_p", "mu", "k_a", "v_s", "d_max")
+# The per-area penalty k_p is set for the wheel on the flat plate. On a cylindrical stop of
+# radius r the tyre touches along a patch about sqrt(r / (R + r)) ~ 1/3 as long at the same
+# depth (Hertz line contact, R_eff = R r / (R + r), patch 2 sqrt(2 R_eff d)): the same k_p would
+# give 1/3 of the force and let the wheel sink through the 40 mm stop. Stops get 3x.
+STOP_SCALE = 3.0
 
 
 def parse_contact(data, bodies, source=None):
@@ -48,7 +53,8 @@ def parse_contact(data, bodies, source=None):
         "friction_coefficient": d.number("friction_coefficient", 0.6, nonneg=True),
         "stick": d.number("stick", 1e-3, positive=True),
         "slip_speed": d.number("slip_speed", 0.5, positive=True),
-        "stiffness_scale": d.number("stiffness_scale", 1.0, positive=True)}
+        "stiffness_scale": d.number("stiffness_scale", 1.0, positive=True),
+        "stop_stiffness_scale": d.number("stop_stiffness_scale", STOP_SCALE, positive=True)}
     d.done()
     mnames = [m["name"] for m in out["masters"]]
     snames = [s["name"] for s in out["slaves"]]
@@ -93,7 +99,8 @@ def build_contact(spec, B, limit, mobility, flags):
                 par[k] = p[k]
         if not friction:
             par["mu"] = 0.0
-        pairs.append({"master": p["master"], "slave": p["slave"], **{k: par[k] for k in PAIR_KEYS}})
+        pairs.append({"master": p["master"], "slave": p["slave"], **{k: par[k] for k in PAIR_KEYS},
+                      "k_tag": (1.0, dflt["stop_stiffness_scale"], 1.0)})
         info.append(par)
         if flags[M.EFF_CONTACT]:
             _add_limit(limit, B, mobility, masters, slaves, pairs[-1], par, m)

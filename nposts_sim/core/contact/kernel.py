@@ -28,6 +28,8 @@ search every pass, no candidate buffers touched.
 """
 from typing import NamedTuple
 
+import math
+
 import numpy as np
 from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
@@ -74,6 +76,8 @@ class ContactModel(NamedTuple):
     v_s: np.ndarray           # (npr,) Coulomb-element saturation speed (m/s)
     d_max: np.ndarray         # (npr,) max depth caught behind a polygon (m)
     skin: np.ndarray          # (npr,) candidate-list skin (m), 0 = full search every pass
+    k_tag: np.ndarray         # (npr,3) penalty factor by polygon tag (plate, stop, rail): k_p and
+                              #   c_p of a contact are scaled by k_tag and sqrt(k_tag)
 
 
 # indices into ContactState.counters (cumulative over all passes and find_contacts calls since the
@@ -155,6 +159,10 @@ def build_contact_model(masters, slaves, pairs, use_tree=True):
     if np.any(par["v_s"] <= 0) or np.any(par["d_max"] <= 0):
         raise ValueError("v_s and d_max must be > 0")
     skin = np.array([float(p.get("skin", SKIN)) for p in pairs])
+    k_tag = np.array([np.broadcast_to(np.asarray(p.get("k_tag", 1.0), float), (3,)) for p in pairs]
+                     ).reshape(-1, 3)
+    if not np.all(np.isfinite(k_tag) & (k_tag > 0)):
+        raise ValueError("pair k_tag factors must be positive")
     if not np.all(np.isfinite(skin) & (skin >= 0)):
         raise ValueError("skin must be finite and >= 0")
     i64 = lambda x: np.asarray(x, np.int64)  # noqa: E731
@@ -163,7 +171,7 @@ def build_contact_model(masters, slaves, pairs, use_tree=True):
         i64(roots), np.concatenate(sph[0]), np.concatenate(sph[1]), np.concatenate(sph[2]), np.concatenate(sph[3]),
         i64(s_body), i64(s_poly0), np.concatenate(verts), np.concatenate(polys), np.concatenate(normals),
         np.concatenate(tags).astype(np.int64), i64(broots), np.concatenate(box[0]), np.concatenate(box[1]),
-        np.concatenate(box[2]), np.concatenate(box[3]), pr_m, pr_s, pp0, *(par[k] for k in keys), skin)
+        np.concatenate(box[2]), np.concatenate(box[3]), pr_m, pr_s, pp0, *(par[k] for k in keys), skin, k_tag)
     return cm
 
 
@@ -221,7 +229,7 @@ def empty_contact(use_tree=True):
     cm = ContactModel(
         bool(use_tree), i0(0), i0(1), f0(0, 3), f0(0), i0(0), f0(0, 3), f0(0), i0(0, 2), i0(0),
         i0(0), i0(1), f0(0, 3), i0(0, 4), f0(0, 3), i0(0), i0(0), f0(0, 3), f0(0, 3), i0(0, 2), i0(0),
-        i0(0), i0(0), i0(1), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0))
+        i0(0), i0(0), i0(1), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0, 3))
     return cm, _state(0, 0, 1, 1, 1)
 
 
@@ -434,6 +442,7 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
     stack = cs.stack
     xf = cs.xf
     skin = cm.skin
+    k_tag = cm.k_tag
     cand = cs.cand
     n_cand = cs.n_cand
     cand_xf = cs.cand_xf
@@ -502,7 +511,8 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
                     ux = vx; uy = vy; uz = vz
                 vn = ux * nx + uy * ny + uz * nz
                 A = pt_area[i]
-                fn, en, pn = normal_force(A, kp, cp, sp, d, -vn)
+                kt = k_tag[p, poly_tag[j]]
+                fn, en, pn = normal_force(A, kp * kt, cp * math.sqrt(kt), sp, d, -vn)
                 # friction in the tangent plane at the projected contact point
                 pcx = psx + d * nx; pcy = psy + d * ny; pcz = psz + d * nz
                 if in_contact[slot] != 0:
