@@ -176,15 +176,11 @@ def replay(bag, scene=None, drive="commands", mapping=None, run=None, session=No
     if session is None:
         from nposts_sim.rig.session import RigSession
         session = RigSession(scene, sample_rate_hz=rate_hz)
-    sim = session.sim
+    from nposts_sim.rig.runner import run_driven
     session.reset()
     s0 = session.sample()
-    sim.external_drive = lambda t: np.stack(motion(t), axis=-1)
     t0 = time.perf_counter()
-    try:
-        res = sim.run(t_end, output_rate=rate_hz)
-    finally:
-        sim.external_drive = session._no_external
+    res = run_driven(session, motion, t_end, rate_hz)
     wall = time.perf_counter() - t0
     a = session._arms
     t_sim = np.concatenate([[0.0], res.t])
@@ -197,7 +193,7 @@ def replay(bag, scene=None, drive="commands", mapping=None, run=None, session=No
     sim_al = np.column_stack([np.interp(t_al, t_sim, th_sim[:, j]) for j in range(12)])
     report["notes"] = list(report.get("notes", [])) + notes
     report["analysis"]["source"] = source
-    meta = {"bag": str(bag), "scene": sim.spec.get("name"), "drive": f"{drive} ({key})",
+    meta = {"bag": str(bag), "scene": session.sim.spec.get("name"), "drive": f"{drive} ({key})",
             "run": run_name or "n/a", "excitation from": source,
             "sim time (s)": round(t_end, 4), "wall time (s)": round(wall, 3),
             "RTF": round(t_end / wall, 3) if wall > 0 else None,

@@ -90,17 +90,12 @@ def quantise_deg(x_deg, bits=ENCODER_BITS, rng=ENCODER_RANGE_DEG):
 def simulate_lab(session, spec, rate_hz=RATE_HZ, tau=ACTUATOR_TAU_S):
     """Run spec on the settled session with the lagged posts. Returns dict of (N+1, 12) arrays
     including the rest sample at t = 0."""
-    from .runner import arm_series
+    from .runner import arm_series, run_driven
     motion = LaggedMotion(spec, tau, rate_hz)
-    sim = session.sim
     session.reset()
     s0 = session.sample()
-    sim.external_drive = lambda t: np.stack(motion(t), axis=-1)
     t0 = time.perf_counter()
-    try:
-        res = sim.run(spec.duration_s, output_rate=rate_hz)
-    finally:
-        sim.external_drive = session._no_external
+    res = run_driven(session, motion, spec.duration_s, rate_hz)
     wall = time.perf_counter() - t0
     ser = arm_series(session, res)
     cat = lambda a, b: np.concatenate([np.asarray(a)[None], b])  # noqa: E731

@@ -33,19 +33,20 @@ def simulate(session, spec, rate_hz=205.0, progress=None):
     env = load_envelope()
     ts = np.arange(int(round(spec.duration_s * rate_hz)) + 1) / rate_hz
     env.check(*post_motion(spec, ts, pan_x), t=ts).raise_if_violated(f"run {spec.name!r}")
+    return run_driven(session, lambda t: post_motion(spec, t, pan_x), spec.duration_s, rate_hz,
+                      progress)
+
+
+def run_driven(session, motion, duration_s, rate_hz=205.0, progress=None):
+    """From the settled state, drive the posts with motion(t) -> (z, zd, zdd) each (n,12)
+    for duration_s; returns the Result."""
     sim = session.sim
     session.reset()
-
-    def drive(t):
-        z, zd, zdd = post_motion(spec, t, pan_x)
-        return np.stack([z, zd, zdd], axis=-1)
-
-    sim.external_drive = drive
+    sim.external_drive = lambda t: np.stack(motion(t), axis=-1)
     try:
-        res = sim.run(spec.duration_s, output_rate=rate_hz, progress=progress)
+        return sim.run(duration_s, output_rate=rate_hz, progress=progress)
     finally:
         sim.external_drive = session._no_external
-    return res
 
 
 def arm_series(session, res):
