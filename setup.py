@@ -14,6 +14,7 @@ setup(
         ("share/" + PACKAGE, ["package.xml"]),
         ("share/" + PACKAGE + "/config", glob("config/*.yaml")),
         ("share/" + PACKAGE + "/config/scenes", glob("config/scenes/*.yaml")),
+        ("share/" + PACKAGE + "/config/scenes/examples", glob("config/scenes/examples/*.yaml")),
     ],
     python_requires=">=3.11",
     install_requires=["numpy", "numba", "PyYAML", "rosbags", "mcap", "matplotlib", "tqdm", "scipy"],
