@@ -70,8 +70,8 @@ CASES["rotspring implicit stops"] = two_body("revolute", rotational(
 
 
 def true_energy_ratio(sim):
-    """Energy ratio with the potentials of the current state (sim._probe re-evaluates them):
-    the recorded ratio mixes the predicted-state potential in (see the xfail below)."""
+    """Energy ratio with the potentials of the current state (sim._probe re-evaluates them;
+    the recorded energies describe the step-start state, one step behind)."""
     from nposts_sim.core.energy import energy_ratio
     sim._probe()
     return float(energy_ratio(sim.state.E))
@@ -118,11 +118,10 @@ def test_automatic_dt_is_stable_for_every_element_type(case, safety):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "core bug (same root as test_recorded_spring_energy_is_that_of_the_recorded_state): at "
-    "the automatic dt the stiff pin modes run at omega dt ~ 1.6, where the corrector-pass "
-    "(predicted-state) potential differs from the step-end potential by O(1); a body whose "
-    "initial velocity violates a spherical joint trips the default energy_bound 0.05 at "
-    "step 1 (ratio 1.07) although the run is stable"))
+    "known core issue: at the automatic dt the stiff pin modes run at omega dt ~ 1.6, where the "
+    "trapezoid of the sampled (step-end) dissipated and potential powers is O(1) off for that "
+    "mode; a body whose initial velocity violates a spherical joint excites it and trips the "
+    "default energy_bound 0.05 at step 1 although the run is stable"))
 def test_automatic_dt_passes_the_energy_health_check_from_the_first_step():
     Simulator(CASES["joint spherical"]).run(0.1)
 
