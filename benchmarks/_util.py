@@ -22,3 +22,22 @@ def save(name, data):
     OUT.mkdir(exist_ok=True)
     (OUT / f"{name}.json").write_text(json.dumps(data, indent=2, default=float))
     print(f"(figures saved to {OUT / (name + '.json')})")
+
+
+def step_cost_us(sim, n_steps, repeats=5):
+    """Median us per step of sim's jitted loop over n_steps from its current state (posts held,
+    nothing recorded), and the per-repeat samples; the state is restored before each repeat."""
+    import numpy as np
+
+    from nposts_sim.core.step import run_steps
+    m = sim.model
+    drive = np.zeros((n_steps + 1, len(m.pr_body), 3))
+    rec = sim._empty_rec()
+    snap = sim.snapshot()
+
+    def go():
+        sim.restore(snap)
+        run_steps(m, sim.state, sim.cm, sim.cs, drive, n_steps, 10 ** 9, rec, False)
+
+    med, ts = median_time(go, repeats)
+    return med / n_steps * 1e6, [x / n_steps * 1e6 for x in ts]

@@ -8,11 +8,10 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 
-from _util import median_time, save
+from _util import save, step_cost_us
 
 READY = """
 import time; t0 = time.perf_counter()
@@ -36,29 +35,19 @@ def main():
         cold = ready_time(d)       # compiles every kernel
         warm = ready_time(d)       # loads them from the cache
     from nposts_sim.core import model as M
-    from nposts_sim.core.step import run_steps
     from nposts_sim.simulator import Simulator
     sim = Simulator("rig_bolted", external_drive=lambda t: np.zeros((len(t), 12, 3)))
     m = sim.model
     n = 20000
-    drive = np.zeros((n + 1, len(m.pr_body), 3))
-    rec = sim._empty_rec()
-    snap = sim.snapshot()
-
-    def go():
-        sim.restore(snap)
-        run_steps(m, sim.state, sim.cm, sim.cs, drive, n, 10 ** 9, rec, False)
-
-    med, ts = median_time(go, repeats=7)
-    us = med / n * 1e6
+    us, ts = step_cost_us(sim, n, repeats=7)
     counts = dict(bodies=len(m.mass), pins=len(m.pin_b1), rotational_springs=len(m.rs_b1),
                   prescribed=len(m.pr_body))
     print("37-body vehicle on its posts, no contact (scene rig_bolted)")
     print(f"  model: {counts}")
     print(f"  dt = {sim.dt:.3g} s (stable estimate {sim.built.dt_limit:.3g} s, set by "
           f"{sim.built.dt_element})")
-    print(f"  cost: median {us:.2f} us/step over 7 x {n} steps (min {min(ts) / n * 1e6:.2f}, "
-          f"max {max(ts) / n * 1e6:.2f}); target <= 3 us/step")
+    print(f"  cost: median {us:.2f} us/step over 7 x {n} steps (min {min(ts):.2f}, "
+          f"max {max(ts):.2f}); target <= 3 us/step")
     print(f"  real-time factor at this dt: {sim.dt / (us * 1e-6):.1f}")
     print(f"  first process (compiles kernels): ready in {cold:.1f} s")
     print(f"  second process (cached kernels):  ready in {warm:.2f} s; target < 2 s")
@@ -71,7 +60,7 @@ def main():
                        (M.EFF_RS_FRICTION, "friction"), (M.EFF_ROTSPRING, "torsion bars"),
                        (M.EFF_PINS, "joints"), (M.EFF_GRAVITY, "gravity")):
         m.eff[flag] = 0
-        per[name] = median_time(go, repeats=3)[0] / n * 1e6
+        per[name] = step_cost_us(sim, n, repeats=3)[0]
     m.eff[:] = base
     print("  per-effect profile (cumulative: each line switches one more effect off):")
     prev = us
@@ -79,7 +68,7 @@ def main():
         print(f"    without {k:<13s} {v:6.2f} us/step  (that effect: {prev - v:5.2f} us)")
         prev = v
     print(f"    integration, prescribed motion, energy, checks: {prev:.2f} us/step")
-    save("bench_core", dict(us_per_step=us, samples_us=[t / n * 1e6 for t in ts], dt=sim.dt,
+    save("bench_core", dict(us_per_step=us, samples_us=ts, dt=sim.dt,
                             cold_ready_s=cold, warm_ready_s=warm, profile_us=per, model=counts))
 
 

@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 
-from _util import median_time, save
+from _util import save, step_cost_us
 
 
 def vehicles(n):
@@ -40,7 +40,6 @@ def vehicles(n):
 
 
 def main():
-    from nposts_sim.core.step import run_steps
     from nposts_sim.simulator import Simulator
     res = {"bodies": [], "duration": [], "matrix": {}}
     print("cost per step against the number of bodies (bolted vehicles, no contact)")
@@ -48,16 +47,7 @@ def main():
     for n in (1, 2, 4, 8):
         sim = Simulator(vehicles(n), external_drive=lambda t, n=n: np.zeros((len(t), 12 * n, 3)))
         m = sim.model
-        drive = np.zeros((n_steps + 1, len(m.pr_body), 3))
-        rec = sim._empty_rec()
-        snap = sim.snapshot()
-
-        def go():
-            sim.restore(snap)
-            run_steps(m, sim.state, sim.cm, sim.cs, drive, n_steps, 10 ** 9, rec, False)
-
-        med, _ = median_time(go, repeats=5)
-        us = med / n_steps * 1e6
+        us, _ = step_cost_us(sim, n_steps, repeats=5)
         res["bodies"].append({"vehicles": n, "bodies": len(m.mass), "us_per_step": us,
                               "us_per_body_step": us / len(m.mass)})
         print(f"  {n} vehicle(s), {len(m.mass):4d} bodies: {us:7.2f} us/step, "

@@ -43,8 +43,6 @@ class Result:
         return self.x[:, self.body_names.index(name)]
 
     def summary(self, stable=True):
-        sim = float(self.t[-1] - self.t[0]) if len(self.t) > 1 else 0.0
-        sim = max(sim, self.steps * self.dt)
         ratio = float(self.energy_ratio[-1]) if len(self.energy_ratio) else 1.0
         return {"sim_time_s": self.steps * self.dt, "wall_time_s": self.wall_time_s,
                 "rtf": self.steps * self.dt / self.wall_time_s if self.wall_time_s > 0 else None,

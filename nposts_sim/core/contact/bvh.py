@@ -142,8 +142,8 @@ def point_poly_skin(px, py, pz, j, verts, polys, normals, d_max, skin):
 
 
 @njit(cache=True, inline="always")
-def _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max):
-    """Squared distance of p to the box [l, h] swept by -d_max n (a polygon's depth prism box)."""
+def _sweep_box(lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max):
+    """The box [l, h] swept by -d_max n: a polygon's box grown to hold its depth prism."""
     if nx > 0.0:
         lx -= d_max * nx
     else:
@@ -156,6 +156,13 @@ def _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max):
         lz -= d_max * nz
     else:
         hz -= d_max * nz
+    return lx, ly, lz, hx, hy, hz
+
+
+@njit(cache=True, inline="always")
+def _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max):
+    """Squared distance of p to the box [l, h] swept by -d_max n (a polygon's depth prism box)."""
+    lx, ly, lz, hx, hy, hz = _sweep_box(lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max)
     ex = max(lx - px, 0.0, px - hx)
     ey = max(ly - py, 0.0, py - hy)
     ez = max(lz - pz, 0.0, pz - hz)
@@ -287,19 +294,7 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
         if b_leaf:
             j = box_poly[b]
             nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
-            # depth prism box
-            if nx > 0.0:
-                lx -= d_max * nx
-            else:
-                hx -= d_max * nx
-            if ny > 0.0:
-                ly -= d_max * ny
-            else:
-                hy -= d_max * ny
-            if nz > 0.0:
-                lz -= d_max * nz
-            else:
-                hz -= d_max * nz
+            lx, ly, lz, hx, hy, hz = _sweep_box(lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max)
             g = r + skin + EPS
         else:
             g = r + d_max + skin + EPS
