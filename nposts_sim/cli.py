@@ -1,4 +1,4 @@
-"""`nposts` command line: run | matrix | replay | study | main."""
+"""`nposts` command line: run | matrix | replay | study | iterate | main."""
 import argparse
 import json
 import sys
@@ -104,7 +104,8 @@ def build_parser():
     mj.add_argument("--out", default="out/main")
     mj.set_defaults(func=cmd_main)
     for name, mod, helptext in (("replay", "nposts_sim.replay_cli", "replay a rig bag through the model and compare"),
-                                ("study", "nposts_sim.study_cli", "accuracy-vs-cost study of the solver's knobs")):
+                                ("study", "nposts_sim.study_cli", "accuracy-vs-cost study of the solver's knobs"),
+                                ("iterate", "nposts_sim.twr.cli", "drive-file iteration towards a target (TWR)")):
         try:
             module = __import__(mod, fromlist=["add_parser"])
         except ImportError:
