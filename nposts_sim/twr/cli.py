@@ -23,7 +23,7 @@ def run_iterate(a, progress=None, log=None):
     channels = parse_channels(a.channels)
     s = IterationSettings(alpha=a.alpha, tol=a.tol, max_iter=a.max_iter, f_lo=a.f_lo, f_hi=a.f_hi,
                           beta=a.beta, id_duration_s=a.id_duration, id_rms_m=a.id_rms,
-                          nperseg=a.nperseg).check()
+                          nperseg=a.nperseg, id_envelope_margin=a.id_margin).check()
     tgt = load_target(a.target, channels)
     rec = window_record(tgt, a.t0, a.t1)
     t0 = time.perf_counter()
@@ -70,7 +70,9 @@ def add_parser(sub, name="iterate", help=None):
                    help="Tikhonov regularisation relative to the largest singular value")
     p.add_argument("--id-duration", type=float, default=90.0, help="identification drive (s)")
     p.add_argument("--id-rms", type=float, default=0.008,
-                   help="identification drive RMS (m); scaled down to half the envelope if needed")
+                   help="identification drive RMS (m); scaled down to --id-margin of the envelope if needed")
+    p.add_argument("--id-margin", type=float, default=0.5,
+                   help="identification drive peaks within this fraction of the post envelope")
     p.add_argument("--nperseg", type=int, default=1024, help="Welch block length (samples)")
     p.add_argument("--out", required=True, help="output directory")
     p.set_defaults(func=cmd_iterate)

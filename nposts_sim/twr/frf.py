@@ -7,6 +7,8 @@ Welch: Hann-windowed segments of ``nperseg`` samples, 50 % overlap, one-sided sp
 ``gamma2_o = H_o Suu H_o^H / Syy_oo`` in [0, 1]: 1 for a noiseless linear plant (up to
 leakage), lower where the response holds noise or nonlinear distortion. Suu must be
 invertible on every line used: that needs more averages than inputs (``min_averages``).
+Below the lowest excited line (DC: the segments' means are removed) H is held at that
+line's value, a quasi-static extrapolation, with coherence 0 to mark it as not measured.
 """
 from __future__ import annotations
 
@@ -90,4 +92,7 @@ def identify(u: np.ndarray, y: np.ndarray, fs: float, nperseg: int = 1024,
     num = np.einsum("foi,fij,foj->fo", H[ok], Suu[ok], H[ok].conj()).real
     den = Syy[ok]
     coh[ok] = np.where(den > 0, num / np.where(den > 0, den, 1.0), 0.0)
+    if ok.any():     # DC (segment means removed) and unexcited low lines: hold the lowest
+        first = int(np.argmax(ok))      # identified line's H (quasi-static), coherence 0
+        H[:first] = H[first]
     return FRF(f, H, np.clip(coh, 0.0, 1.0), int(n_avg), int(nperseg), float(fs))

@@ -48,6 +48,7 @@ class IterationSettings:
     growth: float = 1.05             # an error "grows" when it rises by more than 5 %
     drive_taper_s: float = 0.25
     envelope_margin: float = 0.95
+    id_envelope_margin: float = 0.5  # the identification drive stays within half the envelope
     seed: int = 0
 
     def check(self):
@@ -60,6 +61,8 @@ class IterationSettings:
             raise InputError(f"--max-iter must be at least 1, got {self.max_iter}")
         if not (0.0 <= self.f_lo < self.f_hi):
             raise InputError(f"band must satisfy 0 <= f_lo < f_hi, got {self.f_lo:g}, {self.f_hi:g}")
+        if not (0.0 < self.id_envelope_margin <= 1.0):
+            raise InputError(f"--id-margin must be in (0, 1], got {self.id_envelope_margin:g}")
         if self.beta < 0:
             raise InputError(f"--beta must be >= 0, got {self.beta:g}")
         return self
@@ -168,7 +171,7 @@ def identify_plant(plant, s: IterationSettings, progress=None):
     fs = plant.fs
     n = int(round(s.id_duration_s * fs))
     u = random_drive(n, plant.n_in, fs, s.id_rms_m, s.f_lo, s.f_hi, seed=s.seed)
-    u, scale, why = limit_drive(u, getattr(plant, "envelope", None), fs, 0.5)
+    u, scale, why = limit_drive(u, getattr(plant, "envelope", None), fs, s.id_envelope_margin)
     warn = [f"identification drive scaled by {scale:.3f}: {why}"] if why else []
     t0 = time.perf_counter()
     y = plant.play(u, progress=progress)

@@ -43,7 +43,7 @@ def random_drive(n: int, n_ch: int, fs: float, rms: float, f_lo: float, f_hi: fl
                  corner_hz: float = 2.0, taper_s: float = 1.0, seed: int = 0) -> np.ndarray:
     """Per-channel independent band-limited Gaussian random drive (n, n_ch).
 
-    Spectrum: zero outside [f_lo, f_hi]; amplitude flat up to ``corner_hz`` and falling as
+    Spectrum: zero outside [f_lo, f_hi] and at DC; amplitude flat up to ``corner_hz`` and falling as
     1/f^2 above it (flat acceleration), so centimetres of displacement stay inside the posts'
     speed and acceleration limits while the whole band is still excited. Random phases and
     Rayleigh amplitudes per line (Gaussian noise, not a multisine), each channel scaled to
@@ -53,6 +53,7 @@ def random_drive(n: int, n_ch: int, fs: float, rms: float, f_lo: float, f_hi: fl
     f = np.fft.rfftfreq(n, 1.0 / fs)
     shape = np.where(f <= corner_hz, 1.0, (corner_hz / np.maximum(f, 1e-12)) ** 2)
     shape[~band_mask(f, f_lo, f_hi)] = 0.0
+    shape[0] = 0.0                                   # never a constant offset
     X = (rng.standard_normal((f.size, n_ch)) + 1j * rng.standard_normal((f.size, n_ch)))
     x = np.fft.irfft(X * shape[:, None], n=n, axis=0)
     x *= end_taper(n, int(round(taper_s * fs)))[:, None]

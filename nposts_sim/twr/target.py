@@ -8,9 +8,10 @@ Sources (SI in memory):
   channels, or a post-motion file ``t|t_s, L1..R6 [_m|_mm]`` (``rig.excitations.CsvMotion``)
   for post channels.
 
-The target is a deviation from rest: the source's median over its first 0.25 s is
-subtracted (recordings start with the vehicle settled), as the plant's responses are
-deviations from the settled rig.
+The target is a deviation from rest, as the plant's responses are deviations from the
+settled rig: road-arm angles minus the source's median over its first 0.25 s (recordings
+start with the vehicle settled; the model's rest angles differ from the lab's); post
+displacements as they are (already from mid-stroke, where the posts rest).
 
 The record played per iteration (all at fs):
 ``[pre pad: rest][lead-in: target x rising half-cosine][core window t0..t1][lead-out x
@@ -128,7 +129,8 @@ def load_target(path, channels, fs: float = 205.0) -> Target:
         cols.append(col)
     y = np.column_stack(cols)
     n_rest = max(1, int(round(REST_S * fs)))
-    y = y - np.median(y[:n_rest], axis=0)[None, :]
+    arm = np.array([c in ARM_CHANNELS for c in channels])
+    y[:, arm] -= np.median(y[:n_rest, arm], axis=0)[None, :]
     return Target(np.arange(n) / fs, y, list(channels), source, notes)
 
 

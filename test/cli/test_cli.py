@@ -17,7 +17,7 @@ def nposts(*args, timeout=900):
 def test_help_lists_every_subcommand():
     p = nposts("--help")
     assert p.returncode == 0
-    for cmd in ("run", "matrix", "main", "replay", "study"):
+    for cmd in ("run", "matrix", "main", "replay", "study", "iterate"):
         assert cmd in p.stdout
 
 
