@@ -116,7 +116,7 @@ def _rms(x, axis=0):
     return np.sqrt(np.mean(np.square(x), axis=axis))
 
 
-def errors(rec: Record, y, f_lo, f_hi, channels):
+def errors(rec: Record, y, f_lo, f_hi):
     """Per-channel error measures of response y against the record's target (core window)."""
     r = rec.r
     c = rec.core
@@ -132,7 +132,7 @@ def errors(rec: Record, y, f_lo, f_hi, channels):
 
 def _record_iteration(k, rec, u, y, scale, why, s, channels, wall):
     from .plant import POSTS
-    rel, rel_full, peak, rel_peak = errors(rec, y, s.f_lo, s.f_hi, channels)
+    rel, rel_full, peak, rel_peak = errors(rec, y, s.f_lo, s.f_hi)
     zd, zdd = derivatives(u, rec.fs)
     j = int(np.argmax(rel))
     return {"iteration": k, "rel_rms_error": dict(zip(channels, rel.tolist())),
