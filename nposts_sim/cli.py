@@ -106,10 +106,8 @@ def build_parser():
     for name, mod, helptext in (("replay", "nposts_sim.replay_cli", "replay a rig bag through the model and compare"),
                                 ("study", "nposts_sim.study_cli", "accuracy-vs-cost study of the solver's knobs"),
                                 ("iterate", "nposts_sim.twr.cli", "drive-file iteration towards a target (TWR)")):
-        try:
-            module = __import__(mod, fromlist=["add_parser"])
-        except ImportError:
-            continue
+        # part of the package: an import error here is a bug and must show, not hide the command
+        module = __import__(mod, fromlist=["add_parser"])
         module.add_parser(sub, name, helptext)
     return p
 
