@@ -37,7 +37,7 @@ def step_cost_us(sim, n_steps, repeats=5):
 
     def go():
         sim.restore(snap)
-        run_steps(m, sim.state, sim.cm, sim.cs, drive, n_steps, 10 ** 9, rec, False)
+        run_steps(m, sim.state, sim.cm, sim.cs, sim.hm, sim.hs, drive, n_steps, 10 ** 9, rec, False)
 
     med, ts = median_time(go, repeats)
     return med / n_steps * 1e6, [x / n_steps * 1e6 for x in ts]

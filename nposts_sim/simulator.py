@@ -74,6 +74,13 @@ class Simulator:
         self.cm, self.cs = cm, cs
         self._ncp = len(cs.pair_contacts) if self.model.eff[M.EFF_CONTACT] else 0
         self._cs0 = type(cs)(*[a.copy() for a in cs])
+        hm, hs = b.extra["hydraulics"]
+        if hm is None:
+            from nposts_sim.core.hydraulics import empty_hydraulics
+            hm, hs = empty_hydraulics()
+        self.hm, self.hs = hm, hs
+        self.hydraulic = bool(self.model.eff[M.EFF_HYDRAULICS])
+        self._hs0 = type(hs)(*[a.copy() for a in hs])
         self._drive = scene_drive(b.motions)
         self.external_drive = external_drive
         self.output_rate = spec["solver"]["output_rate"]
@@ -113,14 +120,17 @@ class Simulator:
     def reset(self, state=None):
         M.restore_state(self.state, state if state is not None else self._initial)
         M.restore_state(self.cs, self._cs0)
+        M.restore_state(self.hs, self._hs0)
         self.steps = 0
 
     def snapshot(self):
-        return M.copy_state(self.state), type(self.cs)(*[a.copy() for a in self.cs])
+        return (M.copy_state(self.state), type(self.cs)(*[a.copy() for a in self.cs]),
+                type(self.hs)(*[a.copy() for a in self.hs]))
 
     def restore(self, snap):
         M.restore_state(self.state, snap[0])
         M.restore_state(self.cs, snap[1])
+        M.restore_state(self.hs, snap[2])
 
     # -- running ------------------------------------------------------------------------
     def _empty_rec(self):
@@ -130,14 +140,15 @@ class Simulator:
     def _probe(self):
         """Element potentials at the current state, nothing integrated or committed."""
         drive = np.repeat(self.state.pr_s[None], 2, axis=0)
-        run_steps(self.model, self.state, self.cm, self.cs, drive, 0, 1, self._empty_rec(), True)
+        run_steps(self.model, self.state, self.cm, self.cs, self.hm, self.hs, drive, 0, 1,
+                  self._empty_rec(), True)
 
     def advance(self, nsteps, drive, rec=None, rec_every=1):
         """Low level: nsteps with drive (nsteps+1, npr, 3); raises SolverInstability."""
         if rec is None:
             rec = self._empty_rec()
-        done = run_steps(self.model, self.state, self.cm, self.cs, drive, nsteps, rec_every, rec,
-                         False)
+        done = run_steps(self.model, self.state, self.cm, self.cs, self.hm, self.hs, drive, nsteps,
+                         rec_every, rec, False)
         self.steps += done
         if done < nsteps:
             self._raise_instability()

@@ -9,9 +9,11 @@ import numpy as np
 
 # effect flags (Model.eff)
 EFF_GRAVITY, EFF_PINS, EFF_TRUSS, EFF_ROTSPRING, EFF_CONTACT, EFF_RS_DAMPING, \
-    EFF_RS_FRICTION, EFF_RS_STOPS, EFF_CONTACT_FRICTION, EFF_CONTACT_BRUTE = range(10)
+    EFF_RS_FRICTION, EFF_RS_STOPS, EFF_CONTACT_FRICTION, EFF_CONTACT_BRUTE, \
+    EFF_HYDRAULICS = range(11)
 EFFECT_NAMES = ("gravity", "joints", "trusses", "rotational_springs", "contact",
-                "damping", "friction", "stops", "contact_friction", "contact_brute_force")
+                "damping", "friction", "stops", "contact_friction", "contact_brute_force",
+                "hydraulics")
 NEFF = len(EFFECT_NAMES)
 
 # solver parameters (Model.par)

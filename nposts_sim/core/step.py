@@ -6,7 +6,8 @@ for each step:
          i    clear_forces
          ii   element_forces          gravity, joints, trusses, rotational springs, contact
          iii  integrate_pass          trapezoid (eq 1-5)
-         iv   apply_prescribed        prescribed motion constraints
+         iii' hydraulics_pass         servo-hydraulic posts over the step (own RK4 substeps)
+         iv   apply_prescribed        prescribed motion constraints (drive rows or hydraulics)
        update_energy, check_health, record
 Only the effects a model contains are evaluated (Model.eff flags).
 """
@@ -21,9 +22,10 @@ from .config import JIT, JIT_INLINE
 from .contact.kernel import contact_pass
 from .energy import energy_ratio, state_energy, update_energy
 from .gravity import gravity_forces
+from .hydraulics import hydraulics_pass
 from .integrate import integrate_pass, save_last
 from .joints import pin_forces
-from .model import (E_CONTACT, E_DISS, E_SPRING, EFF_CONTACT, EFF_GRAVITY, EFF_PINS,
+from .model import (E_CONTACT, E_DISS, E_SPRING, EFF_CONTACT, EFF_GRAVITY, EFF_HYDRAULICS, EFF_PINS,
                     EFF_ROTSPRING, EFF_RS_DAMPING, EFF_RS_FRICTION, EFF_RS_STOPS, EFF_TRUSS, NE,
                     PAR_DT, PAR_ENERGY_BOUND, PAR_VMAX, PAR_WMAX)
 from .prescribed import apply_prescribed
@@ -120,10 +122,13 @@ def record(s, cs, rec, pen):
 
 
 @njit(**JIT)
-def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
+def run_steps(m, s, cm, cs, hm, hs, drive, nsteps, rec_every, rec, probe=False):
     """Advance nsteps; drive (nsteps+1, npr, 3) holds s, s_dot, s_ddot of every prescribed
-    body at each step boundary (row 0 = now). Records every rec_every steps. Returns the
-    number of steps taken (< nsteps when the health check stopped the run).
+    body at each step boundary (row 0 = now); for a hydraulic post it holds its servo
+    setpoint and setpoint rate (or, at the valve level, the valve command in column 0).
+    hm, hs: HydModel / HydState (core.hydraulics; empty_hydraulics() when absent).
+    Records every rec_every steps. Returns the number of steps taken (< nsteps when the
+    health check stopped the run).
     probe=True evaluates the element forces and energies at the current state and returns.
     """
     # Bind the arrays once: kernels take plain arrays (passing the Model/State tuples down
@@ -160,6 +165,8 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
     damping = eff[EFF_RS_DAMPING] == 1
     friction = eff[EFF_RS_FRICTION] == 1
     stops = eff[EFF_RS_STOPS] == 1
+    hydraulics = eff[EFF_HYDRAULICS] == 1
+    hmot = hs.mot
     pen = 0.0
     for k in range(nsteps if not probe else 1):
         if not probe:
@@ -212,9 +219,17 @@ def run_steps(m, s, cm, cs, drive, nsteps, rec_every, rec, probe=False):
                 return 0
             integrate_pass(inv_mass, inertia, inv_inertia, rigid, free, dt, x, v, a0, R, w,
                            dw0, xl, vl, Rl, wl, F, T, s.Rinc, corrector)   # 2b.iii
-            pw = apply_prescribed(m.pr_body, m.pr_axis, m.pr_base, mass, g, drive,
-                                  k + ci, k + 1, x, v, a0, R, Rl, w, F, s.pr_s, s.pr_f,
-                                  corrector)                               # 2b.iv
+            if hydraulics:                                                 # 2b.iii'
+                hydraulics_pass(hm.pr, hm.body, hm.p, hm.sp, hm.is_hyd, hs.y, hs.y0, hs.out,
+                                hs.f0, hs.st, hs.st0, hmot, m.pr_axis, F, drive, k, dt,
+                                s.t[0], corrector, hs.k)
+                pw = apply_prescribed(m.pr_body, m.pr_axis, m.pr_base, mass, g, hmot,
+                                      ci, 1, x, v, a0, R, Rl, w, F, s.pr_s, s.pr_f,
+                                      corrector)                           # 2b.iv
+            else:
+                pw = apply_prescribed(m.pr_body, m.pr_axis, m.pr_base, mass, g, drive,
+                                      k + ci, k + 1, x, v, a0, R, Rl, w, F, s.pr_s, s.pr_f,
+                                      corrector)                           # 2b.iv
             if not corrector:
                 update_energy(E, P, pdiss, pw, dt)
         s.t[0] += dt

@@ -1,8 +1,50 @@
-"""RigSession: the settled rig, advanced sample by sample (ROS-free driver of rig_node)."""
-from typing import NamedTuple
+"""RigSession: the settled rig, advanced sample by sample (ROS-free driver of rig_node).
+
+Ideal posts (rig_default, ...) follow the commanded displacement exactly. Servo-hydraulic posts
+(`rig: {posts: hydraulic}`, e.g. scene "rig_hydraulic"; docs/hydraulics.md) are driven
+through their simulated servo loops and a station state machine:
+
+    off --start()--> starting --(ramp)--> running --stop()--> stopping --(ramp)--> off
+    any --estop() / interlock--> tripped --clear_trip()--> off
+
+API (the contract rig_node codes against; SI units everywhere):
+    sess = RigSession(scene="rig_hydraulic"); sess.hydraulic -> bool
+    sess.advance(post_z (12,), n_samples=1) -> RigSample
+        ideal: displacements; hydraulic: servo setpoints (m from mid-stroke). Both: linear
+        from the previous command to post_z over the first sample, then held.
+    sess.advance_valve(u (12,), n_samples=1) -> RigSample
+        hydraulic only: raw normalised valve commands in [-1, 1] (same shaping), bypassing
+        the servo loop. ValueError for ideal posts, a wrong shape, non-finite or out-of-range
+        values.
+    sess.sample() -> RigSample; its last field `hydraulics` is None for ideal posts, else a
+        HydSample of (12,) arrays: setpoint m, displacement m, velocity m/s, pressure_a Pa,
+        pressure_b Pa, delta_p Pa (= a - b), load_force N (the post's load cell: force the
+        vehicle puts on the platen, = post_force), spool (normalised), valve_command
+        (normalised, after saturation). post_z / post_v are the actual displacement / velocity.
+    sess.hydraulics_state() -> dict(state="off"|"starting"|"running"|"stopping"|"tripped",
+        reason=str, post=str ("" or "post_L1".."post_R6"), supply_pressure_pa=float)
+        (ideal posts: state "running", reason "ideal posts", supply 0.0)
+    sess.start(ramp_s=None)   off -> starting -> running: supply ramps up over the first half
+        of the ramp, then the setpoint fades (C1 smoothstep) from where the posts are to the
+        command over the second half. Ramp default: config/hydraulics.yaml station.ramp_s.
+    sess.stop(ramp_s=None)    running -> stopping -> off: the command fades to zero (mid-stroke)
+        over the first half, then the supply pressure ramps down; off = valve null, dump open.
+    sess.estop(reason="e-stop")  -> tripped at once: hydraulics off, the posts settle under
+        the vehicle's weight (they do not freeze).
+    sess.clear_trip()         tripped -> off, only when every post is inside its displacement
+        limit (ValueError otherwise, or when not tripped).
+    sess.reset()              the settled state, hydraulics running at zero setpoint.
+    A settled hydraulic session starts in "running" at zero setpoint. Advancing while off /
+    tripped keeps simulating (the posts settle). An interlock trip (displacement limit,
+    following-error limit, supply pressure loss, e-stop) is not a SolverInstability: it is
+    reported by hydraulics_state(). start/stop/estop/clear_trip raise ValueError on ideal posts.
+"""
+from typing import NamedTuple, Optional
 
 import numpy as np
 
+from nposts_sim.core import hydraulics as H
+from nposts_sim.drive import smoothstep5
 from nposts_sim.simulator import Simulator
 
 from .envelope import load_envelope
@@ -20,6 +62,20 @@ class RigSample(NamedTuple):
     post_z: np.ndarray       # (12,) m from neutral
     post_v: np.ndarray       # (12,) m/s
     post_force: np.ndarray   # (12,) N load the post carries
+    hydraulics: Optional["HydSample"] = None   # None for ideal posts
+
+
+class HydSample(NamedTuple):
+    """Per-post feedback of servo-hydraulic posts, each (12,), SI."""
+    setpoint: np.ndarray      # m (valve level: the displacement)
+    displacement: np.ndarray  # m from mid-stroke
+    velocity: np.ndarray      # m/s
+    pressure_a: np.ndarray    # Pa absolute, lifting chamber
+    pressure_b: np.ndarray    # Pa absolute
+    delta_p: np.ndarray       # Pa, a - b
+    load_force: np.ndarray    # N, force the vehicle puts on the platen (= post_force)
+    spool: np.ndarray         # normalised spool position, |.| <= 1
+    valve_command: np.ndarray  # normalised valve command after saturation
 
 
 def _quat(R):
@@ -62,6 +118,17 @@ class RigSession:
         npr = len(b.pr_names)
         self._drive = np.zeros((self.substeps + 1, npr, 3))
         self._frac = np.arange(self.substeps + 1) / self.substeps
+        self.hydraulic = self.sim.hydraulic
+        self._cmd = np.zeros(12)          # last command (setpoint or valve) per post
+        self._phase = None                # (kind, t0, ramp_s, anchor) of a start / stop ramp
+        self._reason = ""
+        if self.hydraulic:
+            hm = self.sim.hm
+            order = list(hm.pr)
+            self._hyd = np.array([order.index(p) for p in self._posts])   # post -> actuator
+            info = self.sim.built.extra["hydraulics_info"]
+            self.default_ramp_s = float(info["ramp_s"])
+            self.hydraulics_info = info
         self.settle_info = settle(self.sim, self._hold, use_cache=use_cache)
         self._settled = self.sim.snapshot()
         self.rest_angle = self.sample().arm_angle.copy()
@@ -85,12 +152,19 @@ class RigSession:
         self.sim.restore(self._settled)
         self.sim.steps = 0
         self.sim.begin_energy()
+        self._cmd[:] = 0.0
+        self._phase = None
+        self._reason = ""
 
+    # -- commands -----------------------------------------------------------------------
     def advance(self, post_z, n_samples=1):
-        """Move the posts linearly to post_z (12,) m over the first sample, hold for the rest."""
+        """Move the posts (ideal) or their setpoints (hydraulic) linearly to post_z (12,) m
+        over the first sample, hold for the rest."""
         z1 = np.asarray(post_z, dtype=float)
         if z1.shape != (12,) or not np.all(np.isfinite(z1)):
             raise ValueError("post_z must be 12 finite displacements (m)")
+        if self.hydraulic:
+            return self._advance_hyd(z1, n_samples, H.LEVEL_DISPLACEMENT)
         d = self._drive
         s = self.sim.state
         for k in range(n_samples):
@@ -104,12 +178,191 @@ class RigSession:
             self.sim.advance(self.substeps, d)
         return self.sample()
 
+    def advance_valve(self, u, n_samples=1):
+        """Raw normalised valve commands u (12,) in [-1, 1], bypassing the servo loops."""
+        if not self.hydraulic:
+            raise ValueError("advance_valve needs servo-hydraulic posts (this rig's posts are "
+                             "ideal: use advance(post_z))")
+        u1 = np.asarray(u, dtype=float)
+        if u1.shape != (12,):
+            raise ValueError(f"valve commands must have shape (12,), got {u1.shape}")
+        if not np.all(np.isfinite(u1)):
+            raise ValueError("valve commands must be finite")
+        if np.any(np.abs(u1) > 1.0):
+            i = int(np.argmax(np.abs(u1)))
+            raise ValueError(f"valve command {u1[i]:g} for {self.post_names[i]} is outside "
+                             "[-1, 1] (normalised)")
+        return self._advance_hyd(u1, n_samples, H.LEVEL_VALVE)
+
+    def _advance_hyd(self, c1, n_samples, level):
+        st = self.sim.hs.st
+        if st[H.ST_LEVEL] != level:          # a change of level starts from zero valve /
+            st[H.ST_LEVEL] = level           # from where the posts are
+            self._cmd[:] = 0.0 if level == H.LEVEL_VALVE else self._actual()
+        d = self._drive
+        P = self._posts
+        T = self.sample_period
+        tk = self.t + T * self._frac            # substep boundary times of this sample
+        for k in range(n_samples):
+            c0 = self._cmd.copy()
+            if k == 0:
+                c = c0[None, :] + (c1 - c0)[None, :] * self._frac[:, None]
+                cd = np.repeat(((c1 - c0) / T)[None, :], len(self._frac), axis=0)
+            else:
+                c = np.repeat(c1[None, :], len(self._frac), axis=0)
+                cd = np.zeros_like(c)
+            g, gd, anchor = self._ramp(tk)
+            d[:] = 0.0
+            d[:, P, 0] = anchor[None, :] + g[:, None] * (c - anchor[None, :])
+            d[:, P, 1] = g[:, None] * cd + gd[:, None] * (c - anchor[None, :])
+            if level == H.LEVEL_VALVE:
+                d[:, P, 1] = 0.0
+            self.sim.advance(self.substeps, d)
+            self._cmd[:] = c1
+            self._after_sample()
+            tk = tk + T
+        return self.sample()
+
+    # -- station state machine ----------------------------------------------------------
+    def _actual(self):
+        return self.sim.hs.y[self._hyd, H.Y_S].copy()
+
+    def _ramp(self, tk):
+        """Command fade g(t), g'(t) at the times tk and the anchor it fades from / to."""
+        n = len(tk)
+        mode = int(self.sim.hs.st[H.ST_MODE])
+        zero = np.zeros(12)
+        if self._phase is None or mode in (H.TRIPPED, H.OFF, H.RUNNING):
+            return np.ones(n), np.zeros(n), zero
+        kind, t0, ramp, anchor = self._phase
+        half = 0.5 * ramp
+        ps_nom = self.sim.hm.sp[H.SP_PS]
+        st = self.sim.hs.st
+        if st[H.ST_LEVEL] == H.LEVEL_VALVE:
+            anchor = zero
+        if kind == "start":   # supply up over the first half, then the fade 0 -> 1
+            u = (tk - t0 - half) / half
+            S, dS, _ = smoothstep5(u)
+            st[H.ST_PS_CMD] = ps_nom * min(1.0, max(0.0, (tk[-1] - t0) / half))
+            return S, dS / half, anchor
+        u = (tk - t0) / half   # stop: fade 1 -> 0, then the supply down
+        S, dS, _ = smoothstep5(u)
+        pr = self.sim.hm.sp[H.SP_PR]
+        st[H.ST_PS_CMD] = ps_nom + (pr - ps_nom) * min(1.0, max(0.0, (tk[-1] - t0 - half) / half))
+        return 1.0 - S, -dS / half, zero
+
+    def _after_sample(self):
+        st = self.sim.hs.st
+        mode = int(st[H.ST_MODE])
+        if self._phase is None or mode == H.TRIPPED:
+            self._phase = None if mode == H.TRIPPED else self._phase
+            return
+        kind, t0, ramp, _ = self._phase
+        if self.t - t0 >= ramp - 1e-12:
+            st[H.ST_MODE] = H.RUNNING if kind == "start" else H.OFF
+            if kind == "stop":
+                st[H.ST_PS_CMD] = self.sim.hm.sp[H.SP_PR]
+            self._phase = None
+
+    def _need_hydraulic(self, what):
+        if not self.hydraulic:
+            raise ValueError(f"{what} needs servo-hydraulic posts (this rig's posts are ideal)")
+
+    def start(self, ramp_s=None):
+        """off -> starting -> running (supply up, then the command faded in)."""
+        self._need_hydraulic("start")
+        mode = int(self.sim.hs.st[H.ST_MODE])
+        if mode == H.TRIPPED:
+            raise ValueError("the station is tripped: clear_trip() first")
+        if mode != H.OFF:
+            return
+        ramp = self.default_ramp_s if ramp_s is None else float(ramp_s)
+        if not ramp > 0:
+            raise ValueError("ramp_s must be positive")
+        st = self.sim.hs.st
+        st[H.ST_MODE] = H.STARTING
+        self._phase = ("start", self.t, ramp, self._actual())
+        if st[H.ST_LEVEL] == H.LEVEL_DISPLACEMENT:
+            self._cmd[:] = np.where(np.isfinite(self._cmd), self._cmd, 0.0)
+
+    def stop(self, ramp_s=None):
+        """running -> stopping -> off (command faded to zero, then the supply down)."""
+        self._need_hydraulic("stop")
+        st = self.sim.hs.st
+        if int(st[H.ST_MODE]) not in (H.RUNNING, H.STARTING):
+            return
+        ramp = self.default_ramp_s if ramp_s is None else float(ramp_s)
+        if not ramp > 0:
+            raise ValueError("ramp_s must be positive")
+        st[H.ST_MODE] = H.STOPPING
+        self._phase = ("stop", self.t, ramp, np.zeros(12))
+
+    def estop(self, reason="e-stop"):
+        """Trip at once: hydraulics off, the posts settle under the vehicle's weight."""
+        self._need_hydraulic("estop")
+        st = self.sim.hs.st
+        st[H.ST_ESTOP] = 1.0
+        if int(st[H.ST_MODE]) != H.TRIPPED:
+            st[H.ST_MODE] = H.TRIPPED
+            st[H.ST_TRIP] = H.TRIP_ESTOP
+            st[H.ST_TRIP_POST] = -1
+            st[H.ST_TRIP_T] = self.t
+            self._reason = str(reason)
+        self._phase = None
+
+    def clear_trip(self):
+        """tripped -> off, when every post is back inside its displacement limit."""
+        self._need_hydraulic("clear_trip")
+        st = self.sim.hs.st
+        if int(st[H.ST_MODE]) != H.TRIPPED:
+            raise ValueError(f"not tripped (state {H.MODE_NAMES[int(st[H.ST_MODE])]})")
+        s = self._actual()
+        lim = self.sim.hm.p[self._hyd, H.HP_SLIM]
+        out = np.nonzero(np.abs(s) >= lim)[0]
+        if len(out):
+            i = int(out[0])
+            raise ValueError(f"{self.post_names[i]} is at {s[i]:.4f} m, beyond its displacement "
+                             f"limit +-{lim[i]:g} m: the trip cannot be cleared yet")
+        st[H.ST_ESTOP] = 0.0
+        st[H.ST_TRIP] = H.TRIP_NONE
+        st[H.ST_TRIP_POST] = -1
+        st[H.ST_MODE] = H.OFF
+        self._reason = ""
+
+    def hydraulics_state(self):
+        if not self.hydraulic:
+            return {"state": "running", "reason": "ideal posts", "post": "",
+                    "supply_pressure_pa": 0.0}
+        st = self.sim.hs.st
+        mode = int(st[H.ST_MODE])
+        code = int(st[H.ST_TRIP])
+        reason = ""
+        post = ""
+        if mode == H.TRIPPED:
+            reason = self._reason if code == H.TRIP_ESTOP and self._reason else H.TRIP_NAMES[code]
+            i = int(st[H.ST_TRIP_POST])
+            if i >= 0:
+                post = self.post_names[list(self._hyd).index(i)]
+        return {"state": H.MODE_NAMES[mode], "reason": reason, "post": post,
+                "supply_pressure_pa": float(st[H.ST_PS])}
+
     def sample(self):
         s = self.sim.state
         a, p = self._arms, self._posts
+        hyd = None
+        if self.hydraulic:
+            hs = self.sim.hs
+            i = self._hyd
+            y, out = hs.y, hs.out
+            hyd = HydSample(setpoint=out[i, H.O_R].copy(), displacement=y[i, H.Y_S].copy(),
+                            velocity=y[i, H.Y_V].copy(), pressure_a=y[i, H.Y_PA].copy(),
+                            pressure_b=y[i, H.Y_PB].copy(),
+                            delta_p=(y[i, H.Y_PA] - y[i, H.Y_PB]).copy(),
+                            load_force=s.pr_f[p].copy(), spool=y[i, H.Y_XV].copy(),
+                            valve_command=out[i, H.O_U].copy())
         return RigSample(t=self.t, arm_angle=s.rs_out[a, 0].copy(), arm_rate=s.rs_out[a, 1].copy(),
                          arm_torque=s.rs_out[a, 2].copy(), post_z=s.pr_s[p, 0].copy(),
-                         post_v=s.pr_s[p, 1].copy(), post_force=s.pr_f[p].copy())
+                         post_v=s.pr_s[p, 1].copy(), post_force=s.pr_f[p].copy(), hydraulics=hyd)
 
     def diagnostics(self):
         from nposts_sim.core.energy import energy_ratio

@@ -1,6 +1,7 @@
 """Settling: the vehicle comes to rest on the posts under gravity before t = 0.
 
-Method (dynamic relaxation with velocity resets): the posts are held at neutral and the model
+Method (dynamic relaxation with velocity resets): the posts are held at neutral (hydraulic
+posts: their servo loops hold a zero setpoint, the station running) and the model
 runs with all its own effects; every `reset_every` seconds all body velocities are set to
 zero (which removes kinetic energy while keeping the forces), until the arms' rates stay below
 `rate_tol` over a full interval or `max_time` is reached. The settled state (bodies, friction
@@ -71,6 +72,7 @@ def settle(sim, hold_drive, use_cache=True):
     sim.state.t[0] = 0.0
     sim.steps = 0
     sim.begin_energy()
+    _check_hydraulics(sim)
     info = {"cached": False, "path": str(path), "settle_time_s": t + FINAL_S,
             "final_max_arm_rate_radps": rates, "at_rest": rates < RATE_TOL}
     if use_cache:
@@ -78,10 +80,22 @@ def settle(sim, hold_drive, use_cache=True):
     return info
 
 
+def _check_hydraulics(sim):
+    """Hydraulic posts settle with the servo holding zero setpoint: the station must still run."""
+    if not sim.hydraulic:
+        return
+    from nposts_sim.core import hydraulics as H
+    st = sim.hs.st
+    if st[H.ST_MODE] != H.RUNNING:
+        raise RuntimeError(f"hydraulic station tripped while settling: "
+                           f"{H.TRIP_NAMES[int(st[H.ST_TRIP])]} (actuator {int(st[H.ST_TRIP_POST])})")
+
+
 def _save(sim, path):
     path.parent.mkdir(parents=True, exist_ok=True)
     arrays = {f"s_{k}": v for k, v in sim.state._asdict().items()}
     arrays.update({f"c_{k}": v for k, v in sim.cs._asdict().items()})
+    arrays.update({f"h_{k}": v for k, v in sim.hs._asdict().items()})
     tmp = path.with_suffix(".tmp.npz")
     np.savez(tmp, **arrays)
     os.replace(tmp, path)
@@ -93,6 +107,8 @@ def _load(sim, path):
             v[...] = z[f"s_{k}"]
         for k, v in sim.cs._asdict().items():
             v[...] = z[f"c_{k}"]
+        for k, v in sim.hs._asdict().items():
+            v[...] = z[f"h_{k}"]
     sim.steps = 0
     sim.state.t[0] = 0.0
     sim.state.status[:] = 0

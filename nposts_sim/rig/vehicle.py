@@ -41,6 +41,7 @@ def expand_rig(section, source=None):
     kp_scale = r.number("contact_stiffness_scale", 1.0, positive=True)
     spread = r.boolean("stiffness_spread", True)
     lab = r.mapping("lab_twin", None)
+    posts = r.string("posts", "ideal", choices=("ideal", "hydraulic"))
     r.done()
     lab_k = lab_c = None
     if lab is not None:
@@ -131,6 +132,9 @@ def expand_rig(section, source=None):
              # a truly unstable run within a few steps
              "solver": {"output_rate": float(rig["sample_rate_hz"]), "energy_bound": 0.0,
                         "max_speed": 20.0, "max_spin": 500.0}}
+    if posts == "hydraulic":
+        # servo-hydraulic posts, every value from config/hydraulics.yaml (scene/hydraulics.py)
+        scene["hydraulics"] = {"actuators": [{"body": f"post_{n}"} for n in POSTS]}
     if masters:
         scene["contact"] = {
             "search": search, "masters": masters, "slaves": slaves,

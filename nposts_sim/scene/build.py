@@ -3,6 +3,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from nposts_sim.core import hydraulics as hyd_const
 from nposts_sim.core import model as M
 from nposts_sim.core.tables import cumulative_integral
 from nposts_sim.core.timestep import Limit, point_mobility
@@ -81,15 +82,22 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
             inv_inertia[i] = np.linalg.inv(inertia[i])
     # mobility helpers (world frame, initial configuration)
     inv_I_world = np.array([B.R[i] @ inv_inertia[i] @ B.R[i].T for i in range(nb)])
+    # hydraulic posts are prescribed bodies that move along their axis with a finite mass
+    from .hydraulics import hydraulic_inverse_mass
+    hyd_im = hydraulic_inverse_mass(spec, B.index, mass) if "hydraulics" in eff else {}
+    hyd_axis = {B.index[p["body"]]: np.asarray(p["axis"], float) for p in spec["prescribed"]}
 
     def mobility(i, r_world):
+        if i in hyd_im:
+            a = hyd_axis[i]
+            return hyd_im[i] * np.outer(a, a)
         return point_mobility(inv_mass[i], inv_I_world[i], r_world)
 
     limit = Limit(nb)
 
     def lam_of(i, r_world, n=None):
         """Largest mobility of body i at point r (along n if given); 0 if not free."""
-        if i < 0 or not free[i]:
+        if i < 0 or not (free[i] or i in hyd_im):
             return 0.0
         W = mobility(i, r_world)
         return float(n @ W @ n) if n is not None else float(np.max(np.linalg.eigvalsh(W)))
@@ -159,7 +167,8 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
     name_to_flag = {"gravity": M.EFF_GRAVITY, "joints": M.EFF_PINS, "trusses": M.EFF_TRUSS,
                     "rotational_springs": M.EFF_ROTSPRING, "damping": M.EFF_RS_DAMPING,
                     "friction": M.EFF_RS_FRICTION, "stops": M.EFF_RS_STOPS,
-                    "contact": M.EFF_CONTACT, "contact_friction": M.EFF_CONTACT_FRICTION}
+                    "contact": M.EFF_CONTACT, "contact_friction": M.EFF_CONTACT_FRICTION,
+                    "hydraulics": M.EFF_HYDRAULICS}
     for e in eff:
         flags[name_to_flag[e]] = 1
     if not pins["b1"]:
@@ -168,6 +177,14 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
         flags[M.EFF_TRUSS] = 0
     if not rss:
         flags[M.EFF_ROTSPRING] = 0
+
+    if not spec.get("hydraulics"):
+        flags[M.EFF_HYDRAULICS] = 0
+    hm = hs = None
+    if flags[M.EFF_HYDRAULICS]:
+        from .hydraulics import build_hydraulics
+        hm, hs, hyd_info = build_hydraulics(spec, B.index, [p["body"] for p in motions],
+                                            pr_axis, mass, spec["gravity"])
 
     cm = cs = None
     extra = {}
@@ -190,6 +207,11 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
     period = 1.0 / solver["output_rate"]
     n = max(1, int(np.ceil(period / want - 1e-9)))
     dt_final = period / n if want <= period else want
+    if hm is not None:     # the actuators' own stable substep, a whole number per step
+        hm.sp[hyd_const.SP_NSUB] = max(1, int(np.ceil(dt_final / hyd_info["substep_max_s"] - 1e-9)))
+        hyd_info["substeps"] = int(hm.sp[hyd_const.SP_NSUB])
+        hyd_info["substep_s"] = dt_final / hyd_info["substeps"]
+        extra["hydraulics_info"] = hyd_info
     par = np.zeros(M.NPAR)
     par[M.PAR_DT] = dt_final
     par[M.PAR_ENERGY_BOUND] = solver["energy_bound"]
@@ -221,7 +243,7 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
                  truss_names=truss_names, pr_names=[p["body"] for p in motions],
                  motions=motions, dt=dt_final, dt_limit=dt_lim, dt_body=dt_body,
                  dt_element=dt_elem, dt_table=table, effects=sorted(eff),
-                 extra=dict(extra, contact=(cm, cs)))
+                 extra=dict(extra, contact=(cm, cs), hydraulics=(hm, hs)))
 
 
 def _rotational_arrays(rss, B, inv_I_world, eff, limit, free):

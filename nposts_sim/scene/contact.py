@@ -125,5 +125,8 @@ def _add_limit(limit, B, mobility, masters, slaves, pair, par, m):
     k_t = pair["k_a"] * S0
     c_t = pair["mu"] * 2.0 * par["load"] / pair["v_s"]
     name = f"contact {B.names[bm]!r}"
-    limit.add(bm, -1, name + " normal", k_n, c_n, lam_n, 0.0)
+    # the pan's body: a prescribed post has no mobility, a hydraulic post its moving mass
+    sb = slaves[pair["slave"]]["body"]
+    lam_s = float(n @ mobility(sb, np.zeros(3)) @ n)
+    limit.add(bm, sb if lam_s > 0 else -1, name + " normal", k_n, c_n, lam_n, lam_s)
     limit.add(bm, -1, name + " friction", k_t, c_t, lam_t, 0.0)

@@ -15,7 +15,7 @@ MAX_COORD = 1e6     # m: a scene larger than 1000 km is an input error, not a mo
 MAX_SPEED = 1e4     # m/s
 MAX_SPIN = 1e5      # rad/s
 EFFECTS = ("gravity", "joints", "trusses", "rotational_springs", "damping", "friction", "stops",
-           "contact", "contact_friction")
+           "contact", "contact_friction", "hydraulics")
 
 
 def _rotation(r, key):
@@ -248,6 +248,10 @@ def parse_scene(data, source=None, extra_sections=()):
         if b["fixed"] and b["name"] in driven:
             r.fail("prescribed", f"body {b['name']!r} is fixed and also driven")
     scene["has_contact"] = bool(r.has("contact"))
+    if r.has("hydraulics"):
+        from .hydraulics import parse_hydraulics
+        scene["hydraulics"] = parse_hydraulics(r.raw("hydraulics"), scene["prescribed"],
+                                               scene["bodies"], source)
     present = _present_effects(scene)
     if r.has("effects"):
         eff = r.raw("effects")
@@ -281,6 +285,8 @@ def _present_effects(scene):
         eff.append("joints")
     if scene.get("has_contact"):
         eff += ["contact", "contact_friction"]
+    if scene.get("hydraulics"):
+        eff.append("hydraulics")
     if any(e["type"] == "truss" for e in scene["elements"]):
         eff.append("trusses")
     rs = [e for e in scene["elements"] if e["type"] == "rotational_spring"]
