@@ -75,7 +75,8 @@ servo:
   # choice: anti-windup clamp of the integral term, valve units
   integrator_limit: 0.5
 interlocks:
-  # choice: 10 mm beyond the +-0.150 m envelope, 5 mm before the geometric end
-  displacement_limit_m: 0.160
+  # choice: 5 mm beyond the +-0.150 m envelope, 3 mm before the end cushions (armed while
+  # running; a stopped post rests on its lower cushion, beyond it)
+  displacement_limit_m: 0.155
   # choice: following error (setpoint - displacement) limit while running (displacement level)
   error_limit_m: 0.025

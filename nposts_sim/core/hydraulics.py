@@ -13,7 +13,8 @@ Equations (docs/hydraulics.md):
   Qa = Kv xv f(ps - pa) (xv > 0) | Kv xv f(pa - pr) (xv < 0),  f(d) = sqrt(max(d, 0)),
   Qb = -Kv xv f(pb - pr) (xv > 0) | -Kv xv f(ps - pb) (xv < 0),  laminar below d_t
   pa' = beta / (Va0 + A s) (Qa - CL (pa - pb) - Gd (pa - pr) - A v)
-  pb' = beta / (Vb0 - A s) (Qb + CL (pa - pb) - Gd (pb - pr) + A v)      (Gd: dump, when off)
+  pb' = beta / (Vb0 - A s) (Qb + CL (pa - pb) - Gd (pb - pr) + A v)
+  Gd = Gdump clip((ps_nom - ps) / (ps_nom - pr), 0, 1): pilot-operated dump, open without supply
   M v' = A (pa - pb) - c v + F_cushion + F_load + m_piston g_axis
 F_load = F[post].axis from this pass's element forces (includes the post body's own gravity).
 The station's supply pressure ps follows its target with a time constant; when the station is
@@ -140,21 +141,22 @@ def cushion_force(P, i, s, v):
 
 
 @njit(**JIT_INLINE)
-def derivatives(P, i, s, v, pa, pb, xv, xvd, I, z, L, ps, pr, r, rd, uin, fl, live, level):
+def derivatives(P, i, s, v, pa, pb, xv, xvd, I, z, L, ps, pr, r, rd, uin, fl, live, level,
+                dump):
     """Time derivatives of the nine actuator states and the valve command u.
 
-    live: the valve loop is on (else u = 0 and the dump path is open); level 0: u from the
-    servo loop with setpoint r, r'; level 1: u = uin (raw normalised valve command)."""
+    live: the valve loop is on (else u = 0); level 0: u from the servo loop with setpoint r, r';
+    level 1: u = uin (raw normalised valve command). dump in [0, 1]: opening of the
+    pilot-operated dump valve (closed at nominal supply, open at return pressure)."""
     e = r - s
+    gd = P[i, HP_GDUMP] * dump
     if live:
         if level == 0:
             u = servo_command(P, i, s, pa, pb, I, z, L, r, rd)
         else:
             u = uin
-        gd = 0.0
     else:
         u = 0.0
-        gd = P[i, HP_GDUMP]
     if u > 1.0:
         u = 1.0
     elif u < -1.0:
@@ -214,7 +216,7 @@ def _clip_state(P, y, i, pr):
 
 
 @njit(**JIT_INLINE)
-def rk4_substep(P, i, y, h, ps, pr, r0, rd0, u0, r1, rd1, u1, f0, f1, live, level, k1):
+def rk4_substep(P, i, y, h, ps, pr, r0, rd0, u0, r1, rd1, u1, f0, f1, live, level, dump, k1):
     """One classical RK4 substep of actuator i over h; inputs linear from (r0..f0) to (r1..f1).
     k1: (4, NY) scratch. Returns the valve command at the substep start."""
     s, v, pa, pb = y[i, Y_S], y[i, Y_V], y[i, Y_PA], y[i, Y_PB]
@@ -237,7 +239,7 @@ def rk4_substep(P, i, y, h, ps, pr, r0, rd0, u0, r1, rd1, u1, f0, f1, live, leve
         pa_s = min(max(a[2], 0.0), P[i, HP_PMAX])
         pb_s = min(max(a[3], 0.0), P[i, HP_PMAX])
         d = derivatives(P, i, a[0], a[1], pa_s, pb_s, a[4], a[5], a[6], a[7], a[8], ps, pr,
-                        rr, rrd, uu, ff, live, level)
+                        rr, rrd, uu, ff, live, level, dump)
         for j in range(NY):
             k1[st, j] = d[j]
         if st == 0:
@@ -251,14 +253,17 @@ def rk4_substep(P, i, y, h, ps, pr, r0, rd0, u0, r1, rd1, u1, f0, f1, live, leve
 
 @njit(**JIT_INLINE)
 def check_interlocks(P, i, y, st, r, t):
-    """Trip the station (mode TRIPPED, code, post, time) when actuator i is beyond a limit."""
+    """Trip the station (mode TRIPPED, code, post, time) when actuator i is beyond a limit.
+    The e-stop acts whenever the valves are live; the displacement and following-error
+    limits are armed while running (starting lifts the posts off their lower cushions,
+    beyond the displacement limit, and stopping lets them down there)."""
     mode = st[ST_MODE]
     if not (mode == STARTING or mode == RUNNING or mode == STOPPING):
         return
     code = TRIP_NONE
     if st[ST_ESTOP] != 0.0:
         code = TRIP_ESTOP
-    elif abs(y[i, Y_S]) > P[i, HP_SLIM]:
+    elif mode == RUNNING and abs(y[i, Y_S]) > P[i, HP_SLIM]:
         code = TRIP_DISPLACEMENT
     elif mode == RUNNING and st[ST_LEVEL] == LEVEL_DISPLACEMENT and abs(r - y[i, Y_S]) > P[i, HP_ELIM]:
         code = TRIP_ERROR
@@ -267,6 +272,13 @@ def check_interlocks(P, i, y, st, r, t):
         st[ST_TRIP] = code
         st[ST_TRIP_POST] = i
         st[ST_TRIP_T] = t
+
+
+@njit(**JIT_INLINE)
+def dump_opening(sp, ps):
+    """Pilot-operated dump valve: held shut by the supply pressure, fully open at return."""
+    d = (sp[SP_PS] - ps) / (sp[SP_PS] - sp[SP_PR])
+    return min(1.0, max(0.0, d))
 
 
 @njit(**JIT_INLINE)
@@ -330,6 +342,7 @@ def hydraulics_pass(hpr, hbody, P, sp, is_hyd, y, y0, out, f0, st, st0, mot, pr_
         live = mode == STARTING or mode == RUNNING or mode == STOPPING
         target = st[ST_PS_CMD] if live else pr
         ps = st[ST_PS]
+        dump = dump_opening(sp, ps)
         ts = t + (n + 1) * h
         for i in range(nh):
             p = hpr[i]
@@ -345,10 +358,10 @@ def hydraulics_pass(hpr, hbody, P, sp, is_hyd, y, y0, out, f0, st, st0, mot, pr_
                 fe = f0[i]
             if level == LEVEL_VALVE:
                 u = rk4_substep(P, i, y, h, ps, pr, 0.0, 0.0, r0, 0.0, 0.0, r1, fs, fe, live,
-                                level, k1)
+                                level, dump, k1)
             else:
                 u = rk4_substep(P, i, y, h, ps, pr, r0, rd0, 0.0, r1, rd1, 0.0, fs, fe, live,
-                                level, k1)
+                                level, dump, k1)
             out[i, O_U] = u
             check_interlocks(P, i, y, st, r1, ts)
         st[ST_PS] = ps + (target - ps) * decay
@@ -364,7 +377,7 @@ def hydraulics_pass(hpr, hbody, P, sp, is_hyd, y, y0, out, f0, st, st0, mot, pr_
         uin = r if level == LEVEL_VALVE else 0.0
         d = derivatives(P, i, y[i, Y_S], y[i, Y_V], y[i, Y_PA], y[i, Y_PB], y[i, Y_XV],
                         y[i, Y_XVD], y[i, Y_I], y[i, Y_Z], y[i, Y_L], st[ST_PS], pr, r, rd, uin,
-                        out[i, O_F], live, level)
+                        out[i, O_F], live, level, dump_opening(sp, st[ST_PS]))
         out[i, O_A] = d[1]
         out[i, O_U] = d[9]
         if level == LEVEL_VALVE:

@@ -28,11 +28,13 @@ API (the contract rig_node codes against; SI units everywhere):
         of the ramp, then the setpoint fades (C1 smoothstep) from where the posts are to the
         command over the second half. Ramp default: config/hydraulics.yaml station.ramp_s.
     sess.stop(ramp_s=None)    running -> stopping -> off: the command fades to zero (mid-stroke)
-        over the first half, then the supply pressure ramps down; off = valve null, dump open.
+        over the first half, then the supply pressure ramps down; "off" once the supply is
+        within 2 % of return (the ramp + the supply's decay): valves null, dump open.
     sess.estop(reason="e-stop")  -> tripped at once: hydraulics off, the posts settle under
         the vehicle's weight (they do not freeze).
-    sess.clear_trip()         tripped -> off, only when every post is inside its displacement
-        limit (ValueError otherwise, or when not tripped).
+    sess.clear_trip()         tripped -> off, only when every post is below its upper
+        displacement limit (ValueError otherwise, or when not tripped); stopped posts rest on
+        their lower cushions.
     sess.reset()              the settled state, hydraulics running at zero setpoint.
     A settled hydraulic session starts in "running" at zero setpoint. Advancing while off /
     tripped keeps simulating (the posts settle). An interlock trip (displacement limit,
@@ -52,6 +54,7 @@ from .settle import settle
 from .vehicle import POSTS
 
 DEFAULT_SCENE = "rig_default"
+STOP_PS_FRACTION = 0.02   # stopping ends when the supply is within 2 % of return
 
 
 class RigSample(NamedTuple):
@@ -234,6 +237,8 @@ class RigSession:
         zero = np.zeros(12)
         if self._phase is None or mode in (H.TRIPPED, H.OFF, H.RUNNING):
             return np.ones(n), np.zeros(n), zero
+        if self._phase[0] == "stop" and tk[0] - self._phase[1] >= self._phase[2]:
+            return np.zeros(n), np.zeros(n), zero      # stop: the supply's decay
         kind, t0, ramp, anchor = self._phase
         half = 0.5 * ramp
         ps_nom = self.sim.hm.sp[H.SP_PS]
@@ -258,10 +263,19 @@ class RigSession:
             self._phase = None if mode == H.TRIPPED else self._phase
             return
         kind, t0, ramp, _ = self._phase
-        if self.t - t0 >= ramp - 1e-12:
-            st[H.ST_MODE] = H.RUNNING if kind == "start" else H.OFF
-            if kind == "stop":
-                st[H.ST_PS_CMD] = self.sim.hm.sp[H.SP_PR]
+        if self.t - t0 < ramp - 1e-6 * self.sample_period:
+            return
+        if kind == "start":
+            st[H.ST_MODE] = H.RUNNING
+            self._phase = None
+            return
+        # stop: the valves stay live until the supply has decayed to within STOP_PS_FRACTION
+        # of return, so that the posts come down as the pressure goes (no step when the
+        # valves close)
+        sp = self.sim.hm.sp
+        st[H.ST_PS_CMD] = sp[H.SP_PR]
+        if st[H.ST_PS] <= sp[H.SP_PR] + STOP_PS_FRACTION * (sp[H.SP_PS] - sp[H.SP_PR]):
+            st[H.ST_MODE] = H.OFF
             self._phase = None
 
     def _need_hydraulic(self, what):
@@ -311,18 +325,20 @@ class RigSession:
         self._phase = None
 
     def clear_trip(self):
-        """tripped -> off, when every post is back inside its displacement limit."""
+        """tripped -> off, once every post is back below its (upper) displacement limit: with
+        the hydraulics off the posts come down onto their lower cushions, the rest position
+        of a stopped rig (beyond the lower limit, which is armed only while running)."""
         self._need_hydraulic("clear_trip")
         st = self.sim.hs.st
         if int(st[H.ST_MODE]) != H.TRIPPED:
             raise ValueError(f"not tripped (state {H.MODE_NAMES[int(st[H.ST_MODE])]})")
         s = self._actual()
         lim = self.sim.hm.p[self._hyd, H.HP_SLIM]
-        out = np.nonzero(np.abs(s) >= lim)[0]
+        out = np.nonzero(s >= lim)[0]
         if len(out):
             i = int(out[0])
-            raise ValueError(f"{self.post_names[i]} is at {s[i]:.4f} m, beyond its displacement "
-                             f"limit +-{lim[i]:g} m: the trip cannot be cleared yet")
+            raise ValueError(f"{self.post_names[i]} is at {s[i]:.4f} m, above its displacement "
+                             f"limit {lim[i]:g} m: the trip cannot be cleared yet")
         st[H.ST_ESTOP] = 0.0
         st[H.ST_TRIP] = H.TRIP_NONE
         st[H.ST_TRIP_POST] = -1

@@ -63,6 +63,7 @@ def parse_hydraulics(data, prescribed, bodies, source=None):
     common = {}
     for grp in GROUPS:
         common[grp], _ = _group(r, grp, base[grp])
+    _check_actuator(r, {k: v for grp in GROUPS for k, v in common[grp].items()})
     driven = {p["body"]: p for p in prescribed}
     acts = []
     seen = set()
