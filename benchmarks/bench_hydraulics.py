@@ -12,12 +12,19 @@ import numpy as np
 from _util import save, step_cost_us
 
 
-def cost_per_step(n_steps):
+SCENES = {"rig_default": "rig_default", "rig_hydraulic": "rig_hydraulic",
+          # no contact: a cheap baseline on which the hydraulics' own cost shows
+          "rig_bolted": "rig_bolted",
+          "rig_bolted_hydraulic": {"name": "rig_bolted_hydraulic",
+                                   "rig": {"variant": "bolted", "posts": "hydraulic"}}}
+
+
+def cost_per_step(n_steps, repeats):
     from nposts_sim.rig.session import RigSession
     out = {}
-    for scene in ("rig_default", "rig_hydraulic"):
-        sess = RigSession(scene)
-        us, samples = step_cost_us(sess.sim, n_steps)
+    for scene, src in SCENES.items():
+        sess = RigSession(src)
+        us, samples = step_cost_us(sess.sim, n_steps, repeats)
         b = sess.sim.built
         row = {"us_per_step": us, "samples_us": samples, "dt_s": sess.dt,
                "dt_limit_s": b.dt_limit, "dt_element": b.dt_element, "dt_body": b.dt_body}
@@ -30,8 +37,11 @@ def cost_per_step(n_steps):
                  f"(max {row['substep_max_s']:.3g} s: {row['substep_term']})") if sess.hydraulic else ""
         print(f"  {scene:14s} {us:7.1f} us/step at dt {sess.dt:.4g} s (stable estimate "
               f"{b.dt_limit:.4g} s, {b.dt_element} on {b.dt_body}){extra}")
-    r = out["rig_hydraulic"]["us_per_step"] / out["rig_default"]["us_per_step"]
-    print(f"  hydraulics cost: x{r:.3f} per step")
+    for base in ("rig_default", "rig_bolted"):
+        hyd = "rig_hydraulic" if base == "rig_default" else "rig_bolted_hydraulic"
+        d = out[hyd]["us_per_step"] - out[base]["us_per_step"]
+        print(f"  hydraulics on {base}: {d:+.1f} us/step (x{out[hyd]['us_per_step'] / out[base]['us_per_step']:.3f}); "
+              f"the machine's run-to-run spread is ~10 %")
     return out
 
 
@@ -55,7 +65,9 @@ def tracking(cases):
                 dp.append(h.delta_p)
         err = np.array(err)
         rms = float(np.sqrt(np.mean(err ** 2)))
-        row = {"amplitude_m": amp, "frequency_hz": f, "rms_error_m": rms,
+        w = 2 * np.pi * f
+        inside = amp * w <= 1.0 and amp * w * w <= 30.0      # post envelope 1 m/s, 30 m/s^2
+        row = {"amplitude_m": amp, "frequency_hz": f, "rms_error_m": rms, "in_envelope": inside,
                "peak_error_m": float(np.max(np.abs(err))), "rms_error_rel": rms / (amp / np.sqrt(2)),
                "delta_p_range_Pa": [float(np.min(dp)), float(np.max(dp))],
                "state": sess.hydraulics_state()["state"]}
@@ -63,7 +75,8 @@ def tracking(cases):
         print(f"  shake {amp * 1e3:4.0f} mm {f:4.1f} Hz: RMS error {rms * 1e3:7.3f} mm "
               f"({100 * row['rms_error_rel']:5.2f} % of the RMS command), peak "
               f"{row['peak_error_m'] * 1e3:6.2f} mm, delta-P {row['delta_p_range_Pa'][0] / 1e6:5.2f}"
-              f"..{row['delta_p_range_Pa'][1] / 1e6:5.2f} MPa, {row['state']}")
+              f"..{row['delta_p_range_Pa'][1] / 1e6:5.2f} MPa, {row['state']}"
+              + ("" if inside else "  (beyond the post envelope: valve saturates)"))
     return rows
 
 
@@ -98,7 +111,7 @@ def main():
     print("linearised actuator (static wheel load, nominal supply):")
     lin = linear_figures()
     print("cost per step (posts held at the settled state):")
-    cost = cost_per_step(500 if a.quick else 3000)
+    cost = cost_per_step(500 if a.quick else 3000, 3 if a.quick else 7)
     print("tracking error, vehicle on the posts:")
     cases = [(0.035, f) for f in (0.5, 1.0, 2.0, 4.0)]
     if not a.quick:

@@ -198,7 +198,7 @@ def derivatives(P, i, s, v, pa, pb, xv, xvd, I, z, L, ps, pr, r, rd, uin, fl, li
 
 
 @njit(**JIT_INLINE)
-def _clip_state(P, y, i, pr):
+def _clip_state(P, y, i):
     pmax = P[i, HP_PMAX]
     for c in (Y_PA, Y_PB):
         if y[i, c] < 0.0:
@@ -217,8 +217,8 @@ def _clip_state(P, y, i, pr):
 
 @njit(**JIT_INLINE)
 def rk4_substep(P, i, y, h, ps, pr, r0, rd0, u0, r1, rd1, u1, f0, f1, live, level, dump, k1):
-    """One classical RK4 substep of actuator i over h; inputs linear from (r0..f0) to (r1..f1).
-    k1: (4, NY) scratch. Returns the valve command at the substep start."""
+    """One classical RK4 substep of actuator i over h; inputs linear from (r0, rd0, u0, f0) to
+    (r1, rd1, u1, f1). k1: (4, NY) stage scratch. Returns the valve command at the start."""
     s, v, pa, pb = y[i, Y_S], y[i, Y_V], y[i, Y_PA], y[i, Y_PB]
     xv, xvd, I, z, L = y[i, Y_XV], y[i, Y_XVD], y[i, Y_I], y[i, Y_Z], y[i, Y_L]
     rm, rdm, um, fm = 0.5 * (r0 + r1), 0.5 * (rd0 + rd1), 0.5 * (u0 + u1), 0.5 * (f0 + f1)
@@ -247,7 +247,7 @@ def rk4_substep(P, i, y, h, ps, pr, r0, rd0, u0, r1, rd1, u1, f0, f1, live, leve
     w = h / 6.0
     for j in range(NY):
         y[i, j] += w * (k1[0, j] + 2.0 * k1[1, j] + 2.0 * k1[2, j] + k1[3, j])
-    _clip_state(P, y, i, pr)
+    _clip_state(P, y, i)
     return u_start
 
 

@@ -35,7 +35,7 @@ def defaults():
 
 
 def _group(r, key, base):
-    """Read mapping `key` of reader r with the keys (and defaults) of base."""
+    """Read mapping `key` of reader r with the keys (and defaults) of base -> dict."""
     g = r.mapping(key, {})
     out = {}
     for k, v0 in base.items():
@@ -50,19 +50,19 @@ def _group(r, key, base):
         else:
             out[k] = g.number(k, float(v0), positive=True)
     g.done()
-    return out, g
+    return out
 
 
-def parse_hydraulics(data, prescribed, bodies, source=None):
+def parse_hydraulics(data, prescribed, source=None):
     """Validated hydraulics spec: station dict and one merged parameter dict per actuator."""
     base = defaults()
     r = Reader(data, "hydraulics", source)
-    station, _ = _group(r, "station", base["station"])
+    station = _group(r, "station", base["station"])
     if station["return_pressure_Pa"] >= station["supply_pressure_Pa"]:
         r.fail("station.return_pressure_Pa", "must be below the supply pressure")
     common = {}
     for grp in GROUPS:
-        common[grp], _ = _group(r, grp, base[grp])
+        common[grp] = _group(r, grp, base[grp])
     _check_actuator(r, {k: v for grp in GROUPS for k, v in common[grp].items()})
     driven = {p["body"]: p for p in prescribed}
     acts = []
@@ -80,8 +80,7 @@ def parse_hydraulics(data, prescribed, bodies, source=None):
         seen.add(name)
         par = {"body": name}
         for grp in GROUPS:
-            vals, g = _group(a, grp, common[grp])
-            par.update(vals)
+            par.update(_group(a, grp, common[grp]))
         _check_actuator(a, par)
         acts.append(par)
         a.done()

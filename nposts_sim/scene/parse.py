@@ -250,8 +250,7 @@ def parse_scene(data, source=None, extra_sections=()):
     scene["has_contact"] = bool(r.has("contact"))
     if r.has("hydraulics"):
         from .hydraulics import parse_hydraulics
-        scene["hydraulics"] = parse_hydraulics(r.raw("hydraulics"), scene["prescribed"],
-                                               scene["bodies"], source)
+        scene["hydraulics"] = parse_hydraulics(r.raw("hydraulics"), scene["prescribed"], source)
     present = _present_effects(scene)
     if r.has("effects"):
         eff = r.raw("effects")

@@ -89,8 +89,14 @@ def test_step_response_matches_the_linearised_model():
     assert sim.max() > 1.05 * step and abs(sim[-1] - step) < 0.05 * step
 
 
-@pytest.mark.parametrize("freq", [3.0, 15.0, 35.0, 60.0])
-def test_frequency_response_matches_the_linearised_transfer_function(freq):
+# the other code paths: first-order valve, plain (not high-passed) delta-P, derivative action
+VARIANT = {"actuator": {"valve_order": 1, "valve_frequency_Hz": 60.0},
+           "servo": {"dp_highpass_s": 0.0, "kdp_per_Pa": 1.0e-8, "kd_s_per_m": 0.05}}
+
+
+@pytest.mark.parametrize("freq, overrides", [(3.0, None), (15.0, None), (35.0, None),
+                                             (60.0, None), (5.0, VARIANT), (30.0, VARIANT)])
+def test_frequency_response_matches_the_linearised_transfer_function(freq, overrides):
     # small enough for the linear regime: the dynamic delta-P (m w^2 amp / A, x the resonant
     # peak) stays below ~1 MPa against the ~10 MPa drop across the open land
     amp = 0.3e-3 * min(1.0, (15.0 / freq) ** 2)
@@ -101,7 +107,11 @@ def test_frequency_response_matches_the_linearised_transfer_function(freq):
         e = np.clip(t / ramp, 0, 1)
         return amp * e * np.sin(w * t), amp * (e * w * np.cos(w * t) + (t < ramp) / ramp * np.sin(w * t))
 
-    post = Post(sp)
+    post = Post(sp, overrides=overrides)
+    # a stable loop; states a variant does not use (the spool rate of a first-order valve,
+    # the delta-P low-pass when it is plain) stay constant: exact zero eigenvalues
+    p = L.poles(post.row, post.ps, post.pr, post.fl)
+    assert np.all((p.real < 0) | (np.abs(p) == 0.0)), p
     n_per = max(3, int(round(0.3 * freq)))
     t_end = 0.7 + n_per / freq
     res = post.run(t_end)

@@ -96,7 +96,7 @@ def test_valve_level_drives_the_post_at_the_orifice_flow_rate(rig):
     # steady flow through both lands: v = Kv u sqrt(drop) / A with the drop across the land
     # the oil enters by; 10 %: the oil column still rings a little after 40 ms (zeta ~ 0.1)
     P = rig.sim.hm.p[0]
-    ps, pr = rig.sim.hs.st[H.ST_PS], rig.sim.hm.sp[H.SP_PR]
+    ps = rig.sim.hs.st[H.ST_PS]
     drop = np.where(u > 0, ps - h.pressure_a, ps - h.pressure_b)
     v_orifice = P[H.HP_KV] * u * np.sqrt(drop) / P[H.HP_A]
     assert np.allclose(h.velocity, v_orifice, rtol=0.1), (h.velocity, v_orifice)
