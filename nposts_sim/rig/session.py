@@ -25,11 +25,13 @@ API (the contract rig_node codes against; SI units everywhere):
         reason=str, post=str ("" or "post_L1".."post_R6"), supply_pressure_pa=float)
         (ideal posts: state "running", reason "ideal posts", supply 0.0)
     sess.start(ramp_s=None)   off -> starting -> running: supply ramps up over the first half
-        of the ramp, then the setpoint fades (C1 smoothstep) from where the posts are to the
+        of the ramp, then the setpoint fades (C2 smoothstep) from where the posts are to the
         command over the second half. Ramp default: config/hydraulics.yaml station.ramp_s.
+        No-op when starting / running / stopping; ValueError when tripped.
     sess.stop(ramp_s=None)    running -> stopping -> off: the command fades to zero (mid-stroke)
         over the first half, then the supply pressure ramps down; "off" once the supply is
         within 2 % of return (the ramp + the supply's decay): valves null, dump open.
+        No-op unless running or starting.
     sess.estop(reason="e-stop")  -> tripped at once: hydraulics off, the posts settle under
         the vehicle's weight (they do not freeze).
     sess.clear_trip()         tripped -> off, only when every post is below its upper
@@ -231,7 +233,8 @@ class RigSession:
         return self.sim.hs.y[self._hyd, H.Y_S].copy()
 
     def _ramp(self, tk):
-        """Command fade g(t), g'(t) at the times tk and the anchor it fades from / to."""
+        """Command fade g(t), g'(t) at the times tk and the anchor it fades from / to; during a
+        start / stop it also sets this sample's supply-pressure target (HydState ST_PS_CMD)."""
         n = len(tk)
         mode = int(self.sim.hs.st[H.ST_MODE])
         zero = np.zeros(12)
@@ -296,8 +299,6 @@ class RigSession:
         st = self.sim.hs.st
         st[H.ST_MODE] = H.STARTING
         self._phase = ("start", self.t, ramp, self._actual())
-        if st[H.ST_LEVEL] == H.LEVEL_DISPLACEMENT:
-            self._cmd[:] = np.where(np.isfinite(self._cmd), self._cmd, 0.0)
 
     def stop(self, ramp_s=None):
         """running -> stopping -> off (command faded to zero, then the supply down)."""

@@ -65,6 +65,9 @@ def _shake_error(rig, amp, f):
         if rig.t > t_end - n_per / f + 1e-9:
             err.append(h.setpoint - h.displacement)
     assert rig.hydraulics_state()["state"] == "running"
+    # the energy balance stays closed (the actuator power follows the hydraulic motion);
+    # 5e-3: the ideal rig's sampled-power integrals drift ~1e-3 in such runs
+    assert abs(rig.diagnostics()["energy_ratio"] - 1.0) < 5e-3
     return np.sqrt(np.mean(np.square(err)))
 
 
