@@ -198,6 +198,10 @@ def build(spec, dt=None, force_dt=None, contact_builder=None):
     if want is None:
         if not np.isfinite(dt_lim):
             raise SceneError("solver.dt", "no element limits the time step: give solver.dt")
+        if not dt_lim > 0.0:
+            raise SceneError("solver.dt", f"the stable time step estimate is {dt_lim:.3g} s (set "
+                             f"by {dt_elem} on body {dt_body!r}): a mass, inertia or stiffness "
+                             "there is out of any physical range", spec.get("source"))
         want = dt_lim
     elif want > dt_lim and not forced:
         raise SceneError("solver.dt", f"dt = {want:.3g} s exceeds the stable estimate "

@@ -150,3 +150,13 @@ def test_absurd_coordinates_give_a_scene_error():
     d["bodies"][1]["position"] = [-1e300, 0.0, 0.0]
     with pytest.raises(InputError):
         build(load_scene(d))
+
+
+def test_a_vanishing_stable_step_gives_a_scene_error():
+    # found by the property test above: a 1e-300 kg bob makes the automatic dt 0 (it used to
+    # end in an OverflowError computing the steps per output sample)
+    d = yaml.safe_load((EXAMPLES / "pendulum.yaml").read_text())
+    d["bodies"][1]["mass"] = 1e-300
+    d["solver"] = {"output_rate": 1000.0}
+    with pytest.raises(SceneError, match="stable time step estimate is 0 s"):
+        build(load_scene(d))
