@@ -13,15 +13,10 @@ from nposts_sim.core import hydraulics as H
 
 def _f(row, y, ps, pr, r, rd, uin, fl, live=True, level=H.LEVEL_DISPLACEMENT):
     P = row.reshape(1, H.NHP)
-    dump = min(1.0, max(0.0, (row_ps_nominal(row, ps) - ps) / (row_ps_nominal(row, ps) - pr)))
+    dump = 0.0        # linearised at the nominal supply: the pilot-operated dump is shut
     d = H.derivatives(P, 0, *[float(v) for v in y], float(ps), float(pr), float(r), float(rd),
                       float(uin), float(fl), live, level, dump)
     return np.array(d[:H.NY])
-
-
-def row_ps_nominal(row, ps):
-    """The linearisation is taken at the nominal supply (dump valve shut)."""
-    return ps
 
 
 def equilibrium(row, ps, pr, fl, s0=0.0):

@@ -9,6 +9,7 @@ import pytest
 from scipy.linalg import expm
 
 from nposts_sim.core import hydraulics as H
+from nposts_sim.core import model as M
 from nposts_sim.rig import hydraulic_linear as L
 from nposts_sim.scene import SceneError, load_scene
 from nposts_sim.scene.hydraulics import oil_column_hz
@@ -224,7 +225,7 @@ def _digest(res):
 @pytest.mark.parametrize("scene", sorted(BEFORE))
 def test_without_hydraulics_results_are_bit_identical_and_the_kernel_never_runs(scene):
     sim = Simulator(DRIVEN if scene == "driven" else scene)
-    assert not sim.hydraulic and sim.model.eff[-1] == 0
+    assert not sim.hydraulic and sim.model.eff[M.EFF_HYDRAULICS] == 0
     res = sim.run(0.5)
     assert _digest(res) == BEFORE[scene]
     assert sim.hs.st[H.ST_SUBSTEPS] == 0 and sim.hs.y.shape == (0, H.NY)
