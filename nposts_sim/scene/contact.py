@@ -37,7 +37,8 @@ def parse_contact(data, bodies, source=None):
             "name": m.string("name"), "body": body(m), "radius": w.number("radius", positive=True),
             "width": w.number("width", positive=True),
             "n_circ": w.integer("points_around", lo=8, hi=1000000),
-            "n_width": w.integer("points_across", lo=1, hi=100000)})
+            "n_width": w.integer("points_across", lo=1, hi=100000),
+            "arc_deg": w.number("lower_arc_deg", 360.0, positive=True, hi=360.0)})
         w.done()
         m.done()
     out["slaves"] = []
@@ -80,8 +81,13 @@ def build_contact(spec, B, limit, mobility, flags):
     friction = "contact_friction" in spec["effects"]
     masters = []
     for m in c["masters"]:
-        pts, area = wheel_points(m["radius"], m["width"], m["n_circ"], m["n_width"])
-        masters.append({"body": B.index[m["body"]], "points": pts, "area": area})
+        # lower_arc_deg < 360: spatial points on the lower arc (they stay below the wheel
+        # centre while it spins, core/contact/kernel.py "Spatial points"); 360: the whole tyre,
+        # points on the wheel body turning with it
+        spatial = m["arc_deg"] < 360.0
+        pts, area = wheel_points(m["radius"], m["width"], m["n_circ"], m["n_width"],
+                                 arc=np.radians(m["arc_deg"]) if spatial else None)
+        masters.append({"body": B.index[m["body"]], "points": pts, "area": area, "spatial": spatial})
     slaves = [{"body": B.index[s["body"]], "surface": dishpan(s["dishpan"])} for s in c["slaves"]]
     dflt = c["defaults"]
     pairs = []
@@ -91,7 +97,8 @@ def build_contact(spec, B, limit, mobility, flags):
         par = wheel_pan_parameters(n_circ=m["n_circ"], n_width=m["n_width"], radius=m["radius"],
                                    width=m["width"], deflection=dflt["deflection"],
                                    zeta=dflt["damping_ratio"], s_p=dflt["separation_damping"],
-                                   mu=dflt["friction_coefficient"], stick=dflt["stick"])
+                                   mu=dflt["friction_coefficient"], stick=dflt["stick"],
+                                   spatial=m["arc_deg"] < 360.0)
         par["k_p"] *= dflt["stiffness_scale"]
         par["v_s"] = dflt["slip_speed"]
         for k in PAIR_KEYS:

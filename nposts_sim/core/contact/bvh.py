@@ -92,51 +92,65 @@ def xf_point(xf, px, py, pz):
             xf[6] * px + xf[7] * py + xf[8] * pz + xf[11])
 
 
+# Polygon planes (ContactModel.planes, (NG, 24), built by polygon_planes): outward unit normal
+# n (0:3), plane offset n.v0 (3), then per edge e = b - a (4 slots, a triangle's 4th is a dummy
+# that always passes) m = n x e (3), m.a (1), |e| (1) at 4 + 5 e. Point p lies above the edge's
+# inner side iff cross(e, p - a).n = m.p - m.a >= 0.
+N_PLANE = 24
+
+
+def polygon_planes(verts, polys, planes):
+    """The planes array of polygons polys (global vertex indices into verts), numpy."""
+    out = np.zeros((len(polys), N_PLANE))
+    for j, q in enumerate(polys):
+        n = planes[j]
+        idx = q[q >= 0]
+        out[j, :3] = n
+        out[j, 3] = n @ verts[idx[0]]
+        for e in range(4):
+            c = 4 + 5 * e
+            if e < len(idx):
+                a, b = verts[idx[e]], verts[idx[(e + 1) % len(idx)]]
+                m = np.cross(n, b - a)
+                out[j, c:c + 3] = m
+                out[j, c + 3] = m @ a
+                out[j, c + 4] = np.linalg.norm(b - a)
+            else:
+                out[j, c + 3] = -1.0
+    return out
+
+
 @njit(cache=True, inline="always")
-def point_poly(px, py, pz, j, verts, polys, normals, d_max):
-    """Depth d = -(p - v0).n of point p below polygon j's plane if 0 < d <= d_max and the
-    projection lies inside the convex polygon (edge tests cross(b-a, p-a).n >= 0); else -1."""
-    nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
-    i0 = polys[j, 0]
-    d = -((px - verts[i0, 0]) * nx + (py - verts[i0, 1]) * ny + (pz - verts[i0, 2]) * nz)
+def point_poly(px, py, pz, j, planes, d_max):
+    """Depth d = n.v0 - n.p of point p below polygon j's plane if 0 < d <= d_max and the
+    projection lies inside the convex polygon (edge tests m.p - m.a >= 0); else -1."""
+    d = planes[j, 3] - (px * planes[j, 0] + py * planes[j, 1] + pz * planes[j, 2])
     if not (d > 0.0 and d <= d_max):
         return -1.0
-    nv = 4 if polys[j, 3] >= 0 else 3
-    for e in range(nv):
-        a = polys[j, e]
-        b = polys[j, e + 1] if e + 1 < nv else polys[j, 0]
-        ex = verts[b, 0] - verts[a, 0]; ey = verts[b, 1] - verts[a, 1]; ez = verts[b, 2] - verts[a, 2]
-        qx = px - verts[a, 0]; qy = py - verts[a, 1]; qz = pz - verts[a, 2]
-        c = (ey * qz - ez * qy) * nx + (ez * qx - ex * qz) * ny + (ex * qy - ey * qx) * nz
-        if c < 0.0:
+    for e in range(4):
+        c = 4 + 5 * e
+        if planes[j, c] * px + planes[j, c + 1] * py + planes[j, c + 2] * pz - planes[j, c + 3] < 0.0:
             return -1.0
     return d
 
 
 @njit(cache=True, inline="always")
-def point_poly_skin(px, py, pz, j, verts, polys, normals, d_max, skin):
+def point_poly_skin(px, py, pz, j, planes, d_max, skin):
     """Candidate test (skin > 0): True if p lies in polygon j's depth prism inflated by skin,
-    i.e. depth d in (-skin, d_max + skin] and every edge test cross(b-a, p-a).n >= -skin |b-a|
-    (within skin of each edge plane: |n x (b-a)| <= |b-a|). Every point within skin of the exact
+    i.e. depth d in (-skin, d_max + skin] and every edge test m.p - m.a >= -skin |e|
+    (within skin of each edge plane: |m| = |e|). Every point within skin of the exact
     prism passes. Returns (candidate, d_exact): d_exact is bitwise point_poly's result (depth if
     the exact test passes, else -1), computed with the same expressions."""
-    nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
-    i0 = polys[j, 0]
-    d = -((px - verts[i0, 0]) * nx + (py - verts[i0, 1]) * ny + (pz - verts[i0, 2]) * nz)
+    d = planes[j, 3] - (px * planes[j, 0] + py * planes[j, 1] + pz * planes[j, 2])
     if not (d > -skin and d <= d_max + skin):
         return False, -1.0
     exact = d > 0.0 and d <= d_max
-    s2 = skin * skin
-    nv = 4 if polys[j, 3] >= 0 else 3
-    for e in range(nv):
-        a = polys[j, e]
-        b = polys[j, e + 1] if e + 1 < nv else polys[j, 0]
-        ex = verts[b, 0] - verts[a, 0]; ey = verts[b, 1] - verts[a, 1]; ez = verts[b, 2] - verts[a, 2]
-        qx = px - verts[a, 0]; qy = py - verts[a, 1]; qz = pz - verts[a, 2]
-        c = (ey * qz - ez * qy) * nx + (ez * qx - ex * qz) * ny + (ex * qy - ey * qx) * nz
-        if c < 0.0:
+    for e in range(4):
+        c = 4 + 5 * e
+        t = planes[j, c] * px + planes[j, c + 1] * py + planes[j, c + 2] * pz - planes[j, c + 3]
+        if t < 0.0:
             exact = False
-            if c * c > s2 * (ex * ex + ey * ey + ez * ez):
+            if t < -skin * planes[j, c + 4]:
                 return False, -1.0
     return True, (d if exact else -1.0)
 
@@ -183,7 +197,7 @@ def _claim(k, j, d, best_d, best_poly, bits):
 
 
 @njit(cache=True, inline="always")
-def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, hi0, hi1, hi2, d_max,
+def search_brute(pts, p0, p1, xf, verts, polys, planes, q0, q1, lo0, lo1, lo2, hi0, hi1, hi2, d_max,
                  best_d, best_poly, bits, skin, cand, c0, cap):
     """Reference search, master points p0..p1-1 x slave polygons q0..q1-1: every point inside
     the slave root box [lo, hi] grown by d_max + skin + EPS is tested against every polygon.
@@ -209,7 +223,7 @@ def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, 
             k = i - p0
             for j in range(q0, q1):
                 ntest += 1
-                d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
+                d = point_poly(px, py, pz, j, planes, d_max)
                 if d > 0.0:
                     _claim(k, j, d, best_d, best_poly, bits)
                     if k < kmin:
@@ -226,7 +240,7 @@ def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, 
         k = i - p0
         for j in range(q0, q1):
             ntest += 1
-            ok, d = point_poly_skin(px, py, pz, j, verts, polys, normals, d_max, skin)
+            ok, d = point_poly_skin(px, py, pz, j, planes, d_max, skin)
             if not ok:
                 continue
             # the polygon's box (as build_box_tree: min / max over its vertices)
@@ -238,8 +252,8 @@ def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, 
                 v = polys[j, e]
                 lx = min(lx, verts[v, 0]); ly = min(ly, verts[v, 1]); lz = min(lz, verts[v, 2])
                 hx = max(hx, verts[v, 0]); hy = max(hy, verts[v, 1]); hz = max(hz, verts[v, 2])
-            if _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, normals[j, 0], normals[j, 1],
-                                normals[j, 2], d_max) > gs * gs:
+            if _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, planes[j, 0], planes[j, 1],
+                                planes[j, 2], d_max) > gs * gs:
                 continue
             if nc < cap:
                 cand[c0 + nc, 0] = k; cand[c0 + nc, 1] = j
@@ -255,7 +269,7 @@ def search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1, lo0, lo1, lo2, 
 @njit(cache=True, inline="always")
 def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                 box_min, box_max, box_child, box_poly, b_root,
-                xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack, skin, cand, c0, cap):
+                xf, verts, polys, planes, d_max, best_d, best_poly, bits, stack, skin, cand, c0, cap):
     """Simultaneous sphere-tree / box-tree descent; same claims (and, skin > 0, the same
     candidate set, in another order) as search_brute.
 
@@ -293,7 +307,7 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
         b_leaf = box_child[b, 0] < 0
         if b_leaf:
             j = box_poly[b]
-            nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
+            nx = planes[j, 0]; ny = planes[j, 1]; nz = planes[j, 2]
             lx, ly, lz, hx, hy, hz = _sweep_box(lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max)
             g = r + skin + EPS
         else:
@@ -308,13 +322,13 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                 # leaf sphere centre == its point (bitwise), so (cx, cy, cz) is the transformed point
                 ntest += 1
                 if skin > 0.0:
-                    ok, d = point_poly_skin(cx, cy, cz, j, verts, polys, normals, d_max, skin)
+                    ok, d = point_poly_skin(cx, cy, cz, j, planes, d_max, skin)
                     if ok:
                         if nc < cap:
                             cand[c0 + nc, 0] = sph_pt[s] - p0; cand[c0 + nc, 1] = j
                         nc += 1
                 else:
-                    d = point_poly(cx, cy, cz, j, verts, polys, normals, d_max)
+                    d = point_poly(cx, cy, cz, j, planes, d_max)
                 if d > 0.0:
                     k = sph_pt[s] - p0
                     _claim(k, j, d, best_d, best_poly, bits)

@@ -54,6 +54,18 @@ def asperity_1d(u, u_dot, anchor, k_a, f_max, v_s, dt=0.0):
 
 
 @njit(cache=True, inline="always")
+def _norm3(x, y, z):
+    """|(x, y, z)| without underflow: sqrt of the squares when that is exact enough (the
+    largest component between 1e-100 and 1e100: no square under- or overflows to a wrong
+    norm, the tiny ones lost are below 1e-200 of it); math.hypot (scaled, ~10x slower)
+    otherwise."""
+    m = max(abs(x), abs(y), abs(z))
+    if m > 1e-100 and m < 1e100:
+        return math.sqrt(x * x + y * y + z * z)
+    return math.hypot(math.hypot(x, y), z)
+
+
+@njit(cache=True, inline="always")
 def asperity_3(pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, k_a, f_max, v_s, dt):
     """Vector asperity friction on scalars (the contact kernel's form: no arrays, no views).
 
@@ -80,7 +92,7 @@ def asperity_3(pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, k_a, f_max,
     cx = -g * vtx; cy = -g * vty; cz = -g * vtz
     p = g * sp * sp
     fx = sx + cx; fy = sy + cy; fz = sz + cz
-    fm = math.hypot(math.hypot(fx, fy), fz)  # scaled: no underflow for tiny forces
+    fm = _norm3(fx, fy, fz)
     if fm > f_max:
         s = f_max / fm
         fx *= s; fy *= s; fz *= s

@@ -18,14 +18,19 @@ class PolySurface(NamedTuple):
     tags: np.ndarray     # (np,) int, TAG_PLATE / TAG_STOP / TAG_RAIL
 
 
-def wheel_points(radius, width, n_circ, n_width):
+def wheel_points(radius, width, n_circ, n_width, arc=None):
     """Points on a cylinder tread (spin axis = body y) and their tributary areas.
 
     Point (i, j): phi_i = 2 pi i / n_circ, y_j = -width/2 + (j + 1/2) width / n_width,
     p = (radius cos phi_i, y_j, radius sin phi_i). A = (2 pi radius / n_circ) (width / n_width) (m^2).
-    Returns pts (n_circ*n_width, 3), area (n_circ*n_width,).
+    arc (rad, optional): keep only the rings within arc/2 of the bottom (phi = -pi/2), the lower
+    arc for spatial points (kernel module docstring); the same spacing and areas.
+    Returns pts (n*n_width, 3), area (n*n_width,) with n = n_circ or the rings kept.
     """
     phi = 2.0 * np.pi * np.arange(n_circ) / n_circ
+    if arc is not None:
+        off = np.abs((phi + 0.5 * np.pi + np.pi) % (2.0 * np.pi) - np.pi)   # angle from the bottom
+        phi = phi[off <= 0.5 * arc + 1e-9]
     y = -0.5 * width + (np.arange(n_width) + 0.5) * width / n_width
     P, Y = np.meshgrid(phi, y, indexing="ij")
     pts = np.stack([radius * np.cos(P), Y, radius * np.sin(P)], axis=-1).reshape(-1, 3)

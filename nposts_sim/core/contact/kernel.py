@@ -25,6 +25,28 @@ inside a depth prism now was within skin of it at the build and is a candidate: 
 exact test on the same float coordinates) are bitwise those of the full search. A culled pair
 (bounding sphere vs root box grown by skin) stores an empty, valid list. skin = 0: full exact
 search every pass, no candidate buffers touched.
+
+Spatial points (ContactModel.m_spatial = 1), for an axisymmetric master such as a wheel (spin
+axis = body y): its points are fixed in the contact frame C = [e_x, a, e_z] (a = spin axis,
+e_z = the slave's +z made perpendicular to a, e_x = a x e_z), placed at the master body's
+origin (the wheel centre), instead of on the body. So they do not sweep round with the spin,
+they can sit on the lower arc only, and the candidate lists survive the spin (the motion bound
+above sees only C and the centre). A point stands for whatever material is at its position:
+its velocity is the body's v + w x r, its force acts on the body at r (r = R_m^T C q, q its
+position in C). The friction spring belongs to the spatial point: its slot holds the stretch
+(slave frame, not an anchor), integrated from the material slip velocity u_t by the trapezoid
+rule over the step (the predictor sees the committed stretch s, the corrector s + dt/2 (u_pred +
+u)), then capped by asperity_3 as for material points. Consequence for rolling: at a point
+whose material does not slip (u_t = 0: pure rolling at the bottom, or no motion at all) the
+stretch, hence the stick force, stays as it is: rolling itself adds no creep, unlike anchors on
+spatial positions would (those would stretch by the distance rolled). The stretch is not carried
+along with the material through the patch (no advection): a point off the patch centre in steady
+rolling, where the tyre's material moves at v (1 - cos phi) against the plate, slides at that
+small speed at the Coulomb cap instead of building the stretch up over its passage.
+
+Per pair the contact loop works in the slave frame: the master's rigid relative velocity field
+u(p) = U + W x p and the sums of the point forces and of their moments about the slave origin
+are formed there, and turned into the two bodies' forces and torques once per pair.
 """
 from typing import NamedTuple
 
@@ -34,7 +56,8 @@ import numpy as np
 from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
 
-from .bvh import EPS, _claim, build_box_tree, build_sphere_tree, point_poly, search_brute, search_tree
+from .bvh import (EPS, N_PLANE, _claim, build_box_tree, build_sphere_tree, point_poly, polygon_planes,
+                  search_brute, search_tree)
 from .friction import asperity_3
 from .geometry import N_TAGS, PolySurface
 from .normal import normal_force
@@ -58,6 +81,7 @@ class ContactModel(NamedTuple):
     verts: np.ndarray         # (NV,3) slave body frame (m)
     polys: np.ndarray         # (NG,4) int global vertex indices, CCW about normal, col 3 -1 = triangle
     normals: np.ndarray       # (NG,3) outward unit normal, slave body frame
+    planes: np.ndarray        # (NG,24) normal, plane offset and edge planes (bvh.polygon_planes)
     poly_tag: np.ndarray      # (NG,) int 0 plate, 1 stop, 2 rail
     s_box_root: np.ndarray    # (ns,) int root box node of each slave surface
     box_min: np.ndarray       # (NB,3) (m)
@@ -78,6 +102,9 @@ class ContactModel(NamedTuple):
     skin: np.ndarray          # (npr,) candidate-list skin (m), 0 = full search every pass
     k_tag: np.ndarray         # (npr,3) penalty factor by polygon tag (plate, stop, rail): k_p and
                               #   c_p of a contact are scaled by k_tag and sqrt(k_tag)
+    m_spatial: np.ndarray     # (nm,) int 0: points fixed on the master body (material points);
+                              #   1: points fixed in the contact frame of an axisymmetric master
+                              #   (axis = body y), see module docstring "Spatial points"
 
 
 # indices into ContactState.counters (cumulative over all passes and find_contacts calls since the
@@ -116,18 +143,25 @@ class ContactState(NamedTuple):
     best_poly: np.ndarray     # (maxm,) int work: polygon per master point; -1 between passes
     bits: np.ndarray          # (maxm//64+1,) uint64 work: claimed master points; 0 between passes
     stack: np.ndarray         # (nstack,2) int work: descent stack
-    xf: np.ndarray            # (12,) work: master->slave transform of the last searched pair
+    xf: np.ndarray            # (21,) work: master->slave transform of the last searched pair
+                              #   (9 row-major + 3) and the point frame in the master body frame
+                              #   (9 row-major, identity for material points)
+    u_pred: np.ndarray        # (NPP,3) work: tangential slip velocity of each contact at the
+                              #   predictor pass, slave frame (spatial points only)
 
 
 def build_contact_model(masters, slaves, pairs, use_tree=True):
     """Build a ContactModel from Python descriptions.
 
-    masters: list of dict(body=int, points=(n,3), area=(n,) or scalar)
+    masters: list of dict(body=int, points=(n,3), area=(n,) or scalar[, spatial=False])
+             spatial=True: the points are given in the contact frame of an axisymmetric
+             master (spin axis = body y, see "Spatial points" in the module docstring)
     slaves:  list of dict(body=int, surface=PolySurface)
     pairs:   list of dict(master=int, slave=int, k_p, c_p, s_p, mu, k_a, v_s, d_max
                           [, skin=SKIN (m, >= 0; 0 = full search every pass)])
     """
     m_body, m_pt0, pts, area, roots, sph = [], [0], [], [], [], [[], [], [], []]
+    m_spatial = [1 if m.get("spatial", False) else 0 for m in masters]
     ns0 = 0
     for m in masters:
         p = np.asarray(m["points"], float).reshape(-1, 3)
@@ -166,12 +200,14 @@ def build_contact_model(masters, slaves, pairs, use_tree=True):
     if not np.all(np.isfinite(skin) & (skin >= 0)):
         raise ValueError("skin must be finite and >= 0")
     i64 = lambda x: np.asarray(x, np.int64)  # noqa: E731
+    V, P, Nn = np.concatenate(verts), np.concatenate(polys), np.concatenate(normals)
     cm = ContactModel(
         bool(use_tree), i64(m_body), i64(m_pt0), np.concatenate(pts), np.concatenate(area).astype(float),
         i64(roots), np.concatenate(sph[0]), np.concatenate(sph[1]), np.concatenate(sph[2]), np.concatenate(sph[3]),
-        i64(s_body), i64(s_poly0), np.concatenate(verts), np.concatenate(polys), np.concatenate(normals),
+        i64(s_body), i64(s_poly0), V, P, Nn, polygon_planes(V, P, Nn),
         np.concatenate(tags).astype(np.int64), i64(broots), np.concatenate(box[0]), np.concatenate(box[1]),
-        np.concatenate(box[2]), np.concatenate(box[3]), pr_m, pr_s, pp0, *(par[k] for k in keys), skin, k_tag)
+        np.concatenate(box[2]), np.concatenate(box[3]), pr_m, pr_s, pp0, *(par[k] for k in keys), skin, k_tag,
+        i64(m_spatial))
     return cm
 
 
@@ -207,7 +243,8 @@ def _state(npp, npr, maxm, nstack, cap):
                         np.zeros(npp, np.int64), np.zeros(N_COUNTERS, np.int64),
                         np.zeros((npr * cap, 2), np.int64), np.full(npr, -1, np.int64), np.zeros((npr, 12)),
                         np.full(maxm, np.inf), np.full(maxm, -1, np.int64),
-                        np.zeros(maxm // 64 + 1, np.uint64), np.zeros((nstack, 2), np.int64), np.zeros(12))
+                        np.zeros(maxm // 64 + 1, np.uint64), np.zeros((nstack, 2), np.int64), np.zeros(21),
+                        np.zeros((npp, 3)))
 
 
 def make_contact(masters, slaves, pairs, use_tree=True, cand_cap=CAND_CAP):
@@ -228,8 +265,8 @@ def empty_contact(use_tree=True):
     f0 = lambda *sh: np.zeros(sh)  # noqa: E731
     cm = ContactModel(
         bool(use_tree), i0(0), i0(1), f0(0, 3), f0(0), i0(0), f0(0, 3), f0(0), i0(0, 2), i0(0),
-        i0(0), i0(1), f0(0, 3), i0(0, 4), f0(0, 3), i0(0), i0(0), f0(0, 3), f0(0, 3), i0(0, 2), i0(0),
-        i0(0), i0(0), i0(1), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0, 3))
+        i0(0), i0(1), f0(0, 3), i0(0, 4), f0(0, 3), f0(0, N_PLANE), i0(0), i0(0), f0(0, 3), f0(0, 3), i0(0, 2), i0(0),
+        i0(0), i0(0), i0(1), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0), f0(0, 3), i0(0))
     return cm, _state(0, 0, 1, 1, 1)
 
 
@@ -255,9 +292,43 @@ def _set_xform(xf, x, R, mb, sb):
 
 
 @njit(cache=True, inline="always")
+def _set_frame(xf, spatial):
+    """After _set_xform: the point frame. Material points: xf[12:21] = I. Spatial points: the
+    contact frame C = [e_x, a, e_z] (world) of an axisymmetric master, a = its spin axis (body y),
+    e_z = the slave's +z made perpendicular to a, e_x = a x e_z; xf[0:9] := R_s^T C (points in C
+    -> slave frame), xf[12:21] := R_m^T C (points in C -> master body frame). The slave frame
+    columns of C: a_s = column 1 of R_s^T R_m, e_z = (0,0,1) - a_s.z a_s normalised, e_x = a_s x e_z."""
+    if spatial == 0:
+        for i in range(9):
+            xf[12 + i] = 0.0
+        xf[12] = 1.0; xf[16] = 1.0; xf[20] = 1.0
+        return
+    m00 = xf[0]; m01 = xf[1]; m02 = xf[2]; m10 = xf[3]; m11 = xf[4]; m12 = xf[5]
+    m20 = xf[6]; m21 = xf[7]; m22 = xf[8]
+    ax = m01; ay = m11; az = m21
+    zx = -az * ax; zy = -az * ay; zz = 1.0 - az * az
+    nz = math.sqrt(zx * zx + zy * zy + zz * zz)
+    if nz < 1e-9:   # spin axis along the slave normal: no lower side, keep the body's own z
+        zx = m02; zy = m12; zz = m22
+    else:
+        zx /= nz; zy /= nz; zz /= nz
+    ex = ay * zz - az * zy; ey = az * zx - ax * zz; ez = ax * zy - ay * zx
+    xf[0] = ex; xf[1] = ax; xf[2] = zx
+    xf[3] = ey; xf[4] = ay; xf[5] = zy
+    xf[6] = ez; xf[7] = az; xf[8] = zz
+    # R_m^T C = (R_s^T R_m)^T (R_s^T C)
+    for i in range(3):
+        c0 = m00 if i == 0 else (m01 if i == 1 else m02)
+        c1 = m10 if i == 0 else (m11 if i == 1 else m12)
+        c2 = m20 if i == 0 else (m21 if i == 1 else m22)
+        for j in range(3):
+            xf[12 + 3 * i + j] = c0 * xf[j] + c1 * xf[3 + j] + c2 * xf[6 + j]
+
+
+@njit(cache=True, inline="always")
 def search_pair(p0, p1, q0, q1, s_root, b_root, d_max, use_tree,
                 pts, sph_c, sph_r, sph_child, sph_pt, box_min, box_max, box_child, box_poly,
-                verts, polys, normals, xf, best_d, best_poly, bits, stack, counters, skin, cand, c0, cap):
+                verts, polys, planes, xf, best_d, best_poly, bits, stack, counters, skin, cand, c0, cap):
     """Full search of one pair: master points p0..p1-1 (sphere root s_root) against slave
     polygons q0..q1-1 (box root b_root), xf already set (_set_xform). Culls the master's bounding
     sphere (grown by d_max + skin) against the slave's root box, then runs the tree or
@@ -276,10 +347,10 @@ def search_pair(p0, p1, q0, q1, s_root, b_root, d_max, use_tree,
     if use_tree:
         nt, nv, kmin, kmax, nc = search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                                              box_min, box_max, box_child, box_poly, b_root,
-                                             xf, verts, polys, normals, d_max, best_d, best_poly, bits, stack,
+                                             xf, verts, polys, planes, d_max, best_d, best_poly, bits, stack,
                                              skin, cand, c0, cap)
     else:
-        nt, nv, kmin, kmax, nc = search_brute(pts, p0, p1, xf, verts, polys, normals, q0, q1,
+        nt, nv, kmin, kmax, nc = search_brute(pts, p0, p1, xf, verts, polys, planes, q0, q1,
                                               box_min[b_root, 0], box_min[b_root, 1], box_min[b_root, 2],
                                               box_max[b_root, 0], box_max[b_root, 1], box_max[b_root, 2],
                                               d_max, best_d, best_poly, bits, skin, cand, c0, cap)
@@ -290,7 +361,7 @@ def search_pair(p0, p1, q0, q1, s_root, b_root, d_max, use_tree,
 
 
 @njit(cache=True, inline="always")
-def cand_claims(pts, p0, xf, verts, polys, normals, d_max, cand, c0, nc, best_d, best_poly, bits):
+def cand_claims(pts, p0, xf, verts, polys, planes, d_max, cand, c0, nc, best_d, best_poly, bits):
     """Exact test on the candidates cand[c0 .. c0 + nc - 1] (same point transform and test as
     the searches, so bitwise the same claims). Returns (kmin, kmax)."""
     a0 = xf[0]; a1 = xf[1]; a2 = xf[2]; a3 = xf[3]; a4 = xf[4]; a5 = xf[5]
@@ -303,7 +374,7 @@ def cand_claims(pts, p0, xf, verts, polys, normals, d_max, cand, c0, nc, best_d,
         px = a0 * qx + a1 * qy + a2 * qz + t0
         py = a3 * qx + a4 * qy + a5 * qz + t1
         pz = a6 * qx + a7 * qy + a8 * qz + t2
-        d = point_poly(px, py, pz, j, verts, polys, normals, d_max)
+        d = point_poly(px, py, pz, j, planes, d_max)
         if d > 0.0:
             _claim(k, j, d, best_d, best_poly, bits)
             if k < kmin:
@@ -330,9 +401,9 @@ def skin_motion(xf, xf0, p, sph_c, sph_r, s_root):
 
 
 @njit(cache=True)
-def pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root, d_max_, skin_,
+def pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root, m_spatial, d_max_, skin_,
                 xf, cand, n_cand, cand_xf, counters, pts, sph_c, sph_r, sph_child, sph_pt,
-                verts, polys, normals, s_poly0, s_box_root, box_min, box_max, box_child,
+                verts, polys, planes, s_poly0, s_box_root, box_min, box_max, box_child,
                 box_poly, use_tree, best_d, best_poly, bits, stack):
     """Claims of pair p at the current pose (sets xf): from the candidate list if skin > 0,
     the list is valid and the motion bound since its build is <= skin / 2, else by a full search
@@ -344,6 +415,7 @@ def pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root,
     p0 = m_pt0[ms]; s_root = m_sph_root[ms]
     d_max = d_max_[p]; skin = skin_[p]
     _set_xform(xf, x, R, mb, sb)
+    _set_frame(xf, m_spatial[ms])
     cap = 0; c0 = 0
     if skin > 0.0:
         cap = cand.shape[0] // n_cand.shape[0]
@@ -352,11 +424,11 @@ def pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root,
         if nc >= 0 and skin_motion(xf, cand_xf, p, sph_c, sph_r, s_root) <= 0.5 * skin:
             counters[CNT_CAND] += 1
             counters[CNT_TESTS] += nc
-            return cand_claims(pts, p0, xf, verts, polys, normals, d_max, cand, c0, nc, best_d, best_poly, bits)
+            return cand_claims(pts, p0, xf, verts, polys, planes, d_max, cand, c0, nc, best_d, best_poly, bits)
     kmin, kmax, nc = search_pair(p0, m_pt0[ms + 1], s_poly0[ss], s_poly0[ss + 1], s_root,
                                  s_box_root[ss], d_max, use_tree, pts, sph_c, sph_r, sph_child,
                                  sph_pt, box_min, box_max, box_child, box_poly, verts, polys,
-                                 normals, xf, best_d, best_poly, bits, stack, counters, skin, cand, c0, cap)
+                                 planes, xf, best_d, best_poly, bits, stack, counters, skin, cand, c0, cap)
     counters[CNT_FULL] += 1
     if skin > 0.0:
         if nc > cap:
@@ -372,9 +444,9 @@ def pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root,
 @njit(cache=True)
 def _pair_claims_py(cm, cs, p, x, R):
     return pair_claims(p, x, R, cm.pr_master, cm.pr_slave, cm.m_body, cm.s_body, cm.m_pt0,
-                       cm.m_sph_root, cm.d_max, cm.skin, cs.xf, cs.cand, cs.n_cand, cs.cand_xf,
+                       cm.m_sph_root, cm.m_spatial, cm.d_max, cm.skin, cs.xf, cs.cand, cs.n_cand, cs.cand_xf,
                        cs.counters, cm.pts, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.verts,
-                       cm.polys, cm.normals, cm.s_poly0, cm.s_box_root, cm.box_min, cm.box_max,
+                       cm.polys, cm.planes, cm.s_poly0, cm.s_box_root, cm.box_min, cm.box_max,
                        cm.box_child, cm.box_poly, cm.use_tree, cs.best_d, cs.best_poly, cs.bits,
                        cs.stack)
 
@@ -412,6 +484,7 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
     verts = cm.verts
     polys = cm.polys
     normals = cm.normals
+    planes = cm.planes
     poly_tag = cm.poly_tag
     s_box_root = cm.s_box_root
     box_min = cm.box_min
@@ -446,16 +519,36 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
     cand = cs.cand
     n_cand = cs.n_cand
     cand_xf = cs.cand_xf
+    m_spatial = cm.m_spatial
+    u_pred = cs.u_pred
     e_tot = 0.0; p_tot = 0.0; pen = 0.0; n_tot = 0
     for p in range(pr_master.shape[0]):
         ms = pr_master[p]; ss = pr_slave[p]
         mb = m_body[ms]; sb = s_body[ss]
         i0 = m_pt0[ms]
-        kmin, kmax = pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root,
-                                 d_max, skin, xf, cand, n_cand, cand_xf, counters, pts, sph_c,
-                                 sph_r, sph_child, sph_pt, verts, polys, normals, s_poly0,
-                                 s_box_root, box_min, box_max, box_child, box_poly, use_tree,
-                                 best_d, best_poly, bits, stack)
+        # the candidate-list path of pair_claims, written out here: a call taking ~35 arrays
+        # costs a reference count per array per call (measured: 42 -> 31 us per pass of the
+        # rig's 12 pairs); pair_claims runs only for full searches (same xf, same decisions)
+        _set_xform(xf, x, R, mb, sb)
+        _set_frame(xf, m_spatial[ms])
+        skp = skin[p]
+        done = False
+        kmin = 0; kmax = -1
+        if skp > 0.0:
+            ncd = n_cand[p]
+            if ncd >= 0 and skin_motion(xf, cand_xf, p, sph_c, sph_r, m_sph_root[ms]) <= 0.5 * skp:
+                cap = cand.shape[0] // n_cand.shape[0]
+                counters[CNT_CAND] += 1
+                counters[CNT_TESTS] += ncd
+                kmin, kmax = cand_claims(pts, i0, xf, verts, polys, planes, d_max[p], cand, p * cap, ncd,
+                                         best_d, best_poly, bits)
+                done = True
+        if not done:
+            kmin, kmax = pair_claims(p, x, R, pr_master, pr_slave, m_body, s_body, m_pt0, m_sph_root,
+                                     m_spatial, d_max, skin, xf, cand, n_cand, cand_xf, counters, pts,
+                                     sph_c, sph_r, sph_child, sph_pt, verts, polys, planes, s_poly0,
+                                     s_box_root, box_min, box_max, box_child, box_poly, use_tree,
+                                     best_d, best_poly, bits, stack)
         q0 = pr_pp0[p]
         if commit:
             # release the points that left contact (their anchors restart at the next touch)
@@ -469,8 +562,53 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
             continue
         a00 = xf[0]; a01 = xf[1]; a02 = xf[2]; a10 = xf[3]; a11 = xf[4]; a12 = xf[5]
         a20 = xf[6]; a21 = xf[7]; a22 = xf[8]; tx = xf[9]; ty = xf[10]; tz = xf[11]
+        spatial = m_spatial[ms] != 0
+        # per pair, in the slave frame: the rigid relative velocity field of the master's
+        # material u(ps) = U + W x ps (U = R_s^T (v_m - v_s + wm x (x_s - x_m)), wm = R_m w_m,
+        # W = R_s^T wm - w_s), and M = R_m^T R_s (slave frame -> master body frame)
+        if mb >= 0:
+            m00 = R[mb, 0, 0]; m01 = R[mb, 0, 1]; m02 = R[mb, 0, 2]
+            m10 = R[mb, 1, 0]; m11 = R[mb, 1, 1]; m12 = R[mb, 1, 2]
+            m20 = R[mb, 2, 0]; m21 = R[mb, 2, 1]; m22 = R[mb, 2, 2]
+            wmx = m00 * w[mb, 0] + m01 * w[mb, 1] + m02 * w[mb, 2]
+            wmy = m10 * w[mb, 0] + m11 * w[mb, 1] + m12 * w[mb, 2]
+            wmz = m20 * w[mb, 0] + m21 * w[mb, 1] + m22 * w[mb, 2]
+            vmx = v[mb, 0]; vmy = v[mb, 1]; vmz = v[mb, 2]
+            xmx = x[mb, 0]; xmy = x[mb, 1]; xmz = x[mb, 2]
+        else:
+            m00 = 1.0; m01 = 0.0; m02 = 0.0; m10 = 0.0; m11 = 1.0; m12 = 0.0
+            m20 = 0.0; m21 = 0.0; m22 = 1.0
+            wmx = 0.0; wmy = 0.0; wmz = 0.0; vmx = 0.0; vmy = 0.0; vmz = 0.0
+            xmx = 0.0; xmy = 0.0; xmz = 0.0
+        if sb >= 0:
+            s00 = R[sb, 0, 0]; s01 = R[sb, 0, 1]; s02 = R[sb, 0, 2]
+            s10 = R[sb, 1, 0]; s11 = R[sb, 1, 1]; s12 = R[sb, 1, 2]
+            s20 = R[sb, 2, 0]; s21 = R[sb, 2, 1]; s22 = R[sb, 2, 2]
+            wsx = w[sb, 0]; wsy = w[sb, 1]; wsz = w[sb, 2]
+            vsx = v[sb, 0]; vsy = v[sb, 1]; vsz = v[sb, 2]
+            xsx = x[sb, 0]; xsy = x[sb, 1]; xsz = x[sb, 2]
+        else:
+            s00 = 1.0; s01 = 0.0; s02 = 0.0; s10 = 0.0; s11 = 1.0; s12 = 0.0
+            s20 = 0.0; s21 = 0.0; s22 = 1.0
+            wsx = 0.0; wsy = 0.0; wsz = 0.0; vsx = 0.0; vsy = 0.0; vsz = 0.0
+            xsx = 0.0; xsy = 0.0; xsz = 0.0
+        dx = xsx - xmx; dy = xsy - xmy; dz = xsz - xmz
+        gx = vmx - vsx + wmy * dz - wmz * dy
+        gy = vmy - vsy + wmz * dx - wmx * dz
+        gz = vmz - vsz + wmx * dy - wmy * dx
+        Ux = s00 * gx + s10 * gy + s20 * gz
+        Uy = s01 * gx + s11 * gy + s21 * gz
+        Uz = s02 * gx + s12 * gy + s22 * gz
+        Wx = s00 * wmx + s10 * wmy + s20 * wmz - wsx
+        Wy = s01 * wmx + s11 * wmy + s21 * wmz - wsy
+        Wz = s02 * wmx + s12 * wmy + s22 * wmz - wsz
         kp = k_p[p]; cp = c_p[p]; sp = s_p[p]; mu = mu_p[p]; ka = k_a[p]; vs = v_s[p]
-        nc = 0; t0 = 0; t1 = 0; t2 = 0; fsx = 0.0; fsy = 0.0; fsz = 0.0; ppen = 0.0
+        # penalty by polygon tag (k_p k_tag, c_p sqrt(k_tag))
+        kp0 = kp * k_tag[p, 0]; kp1 = kp * k_tag[p, 1]; kp2 = kp * k_tag[p, 2]
+        cp0 = cp * math.sqrt(k_tag[p, 0]); cp1 = cp * math.sqrt(k_tag[p, 1])
+        cp2 = cp * math.sqrt(k_tag[p, 2])
+        nc = 0; t0 = 0; t1 = 0; t2 = 0; ppen = 0.0
+        Gx = 0.0; Gy = 0.0; Gz = 0.0; Hx = 0.0; Hy = 0.0; Hz = 0.0
         for wi in range(kmin >> 6, (kmax >> 6) + 1):
             word = bits[wi]
             bits[wi] = np.uint64(0)
@@ -483,85 +621,94 @@ def contact_pass(cm, cs, x, R, v, w, F, T, dt, commit):
                 best_d[k] = np.inf
                 slot = q0 + k
                 i = i0 + k
-                rx = pts[i, 0]; ry = pts[i, 1]; rz = pts[i, 2]
-                psx = a00 * rx + a01 * ry + a02 * rz + tx
-                psy = a10 * rx + a11 * ry + a12 * rz + ty
-                psz = a20 * rx + a21 * ry + a22 * rz + tz
+                qx = pts[i, 0]; qy = pts[i, 1]; qz = pts[i, 2]
+                psx = a00 * qx + a01 * qy + a02 * qz + tx
+                psy = a10 * qx + a11 * qy + a12 * qz + ty
+                psz = a20 * qx + a21 * qy + a22 * qz + tz
                 nx = normals[j, 0]; ny = normals[j, 1]; nz = normals[j, 2]
-                # master point world velocity p_dot = v_m + R_m (w_m x r)
-                if mb >= 0:
-                    cx = w[mb, 1] * rz - w[mb, 2] * ry
-                    cy = w[mb, 2] * rx - w[mb, 0] * rz
-                    cz = w[mb, 0] * ry - w[mb, 1] * rx
-                    vx = v[mb, 0] + R[mb, 0, 0] * cx + R[mb, 0, 1] * cy + R[mb, 0, 2] * cz
-                    vy = v[mb, 1] + R[mb, 1, 0] * cx + R[mb, 1, 1] * cy + R[mb, 1, 2] * cz
-                    vz = v[mb, 2] + R[mb, 2, 0] * cx + R[mb, 2, 1] * cy + R[mb, 2, 2] * cz
-                else:
-                    vx = 0.0; vy = 0.0; vz = 0.0
-                # relative velocity in the slave frame
-                if sb >= 0:
-                    dx = vx - v[sb, 0]; dy = vy - v[sb, 1]; dz = vz - v[sb, 2]
-                    ux = R[sb, 0, 0] * dx + R[sb, 1, 0] * dy + R[sb, 2, 0] * dz
-                    uy = R[sb, 0, 1] * dx + R[sb, 1, 1] * dy + R[sb, 2, 1] * dz
-                    uz = R[sb, 0, 2] * dx + R[sb, 1, 2] * dy + R[sb, 2, 2] * dz
-                    ux -= w[sb, 1] * psz - w[sb, 2] * psy
-                    uy -= w[sb, 2] * psx - w[sb, 0] * psz
-                    uz -= w[sb, 0] * psy - w[sb, 1] * psx
-                else:
-                    ux = vx; uy = vy; uz = vz
+                # relative velocity of the master's material at the point, slave frame
+                ux = Ux + Wy * psz - Wz * psy
+                uy = Uy + Wz * psx - Wx * psz
+                uz = Uz + Wx * psy - Wy * psx
                 vn = ux * nx + uy * ny + uz * nz
                 A = pt_area[i]
-                kt = k_tag[p, poly_tag[j]]
-                fn, en, pn = normal_force(A, kp * kt, cp * math.sqrt(kt), sp, d, -vn)
-                # friction in the tangent plane at the projected contact point
-                pcx = psx + d * nx; pcy = psy + d * ny; pcz = psz + d * nz
-                if in_contact[slot] != 0:
-                    ax = anchor[slot, 0]; ay = anchor[slot, 1]; az = anchor[slot, 2]
+                tg = poly_tag[j]
+                if tg == 0:
+                    kk = kp0; ck = cp0; t0 += 1
+                elif tg == 1:
+                    kk = kp1; ck = cp1; t1 += 1
                 else:
-                    ax = pcx; ay = pcy; az = pcz
-                ftx, fty, ftz, ax, ay, az, es, pf = asperity_3(
-                    pcx, pcy, pcz, ux - vn * nx, uy - vn * ny, uz - vn * nz, ax, ay, az, nx, ny, nz,
-                    ka * A, mu * fn, vs, dt)
+                    kk = kp2; ck = cp2; t2 += 1
+                fn, en, pn = normal_force(A, kk, ck, sp, d, -vn)
+                # friction in the tangent plane at the projected contact point
+                vtx = ux - vn * nx; vty = uy - vn * ny; vtz = uz - vn * nz
+                if spatial:
+                    # spatial point: the slot holds the spring stretch (slave frame), integrated
+                    # from the material slip velocity by the trapezoid rule over the step, as the
+                    # positions are (predictor: the committed stretch; corrector: + dt/2 (u_pred + u))
+                    if in_contact[slot] != 0:
+                        pcx = anchor[slot, 0]; pcy = anchor[slot, 1]; pcz = anchor[slot, 2]
+                        if commit:
+                            h = 0.5 * dt
+                            pcx += h * (u_pred[slot, 0] + vtx)
+                            pcy += h * (u_pred[slot, 1] + vty)
+                            pcz += h * (u_pred[slot, 2] + vtz)
+                    else:
+                        pcx = 0.0; pcy = 0.0; pcz = 0.0
+                    if not commit:
+                        u_pred[slot, 0] = vtx; u_pred[slot, 1] = vty; u_pred[slot, 2] = vtz
+                    ftx, fty, ftz, ax, ay, az, es, pf = asperity_3(
+                        pcx, pcy, pcz, vtx, vty, vtz, 0.0, 0.0, 0.0, nx, ny, nz, ka * A, mu * fn, vs, dt)
+                    ax = pcx - ax; ay = pcy - ay; az = pcz - az
+                else:
+                    pcx = psx + d * nx; pcy = psy + d * ny; pcz = psz + d * nz
+                    if in_contact[slot] != 0:
+                        ax = anchor[slot, 0]; ay = anchor[slot, 1]; az = anchor[slot, 2]
+                    else:
+                        ax = pcx; ay = pcy; az = pcz
+                    ftx, fty, ftz, ax, ay, az, es, pf = asperity_3(
+                        pcx, pcy, pcz, vtx, vty, vtz, ax, ay, az, nx, ny, nz, ka * A, mu * fn, vs, dt)
                 if commit:
                     anchor[slot, 0] = ax; anchor[slot, 1] = ay; anchor[slot, 2] = az
                     in_contact[slot] = 1
                     contact_pts[q0 + nc] = k
-                # total force on the master point, slave frame then world
+                # total force on the master point (slave frame), summed with its moment about
+                # the slave origin; turned into body forces and torques once per pair below
                 gx = fn * nx + ftx; gy = fn * ny + fty; gz = fn * nz + ftz
-                if sb >= 0:
-                    fx = R[sb, 0, 0] * gx + R[sb, 0, 1] * gy + R[sb, 0, 2] * gz
-                    fy = R[sb, 1, 0] * gx + R[sb, 1, 1] * gy + R[sb, 1, 2] * gz
-                    fz = R[sb, 2, 0] * gx + R[sb, 2, 1] * gy + R[sb, 2, 2] * gz
-                    F[sb, 0] -= fx; F[sb, 1] -= fy; F[sb, 2] -= fz
-                    T[sb, 0] -= psy * gz - psz * gy
-                    T[sb, 1] -= psz * gx - psx * gz
-                    T[sb, 2] -= psx * gy - psy * gx
-                else:
-                    fx = gx; fy = gy; fz = gz
-                if mb >= 0:
-                    F[mb, 0] += fx; F[mb, 1] += fy; F[mb, 2] += fz
-                    lx = R[mb, 0, 0] * fx + R[mb, 1, 0] * fy + R[mb, 2, 0] * fz
-                    ly = R[mb, 0, 1] * fx + R[mb, 1, 1] * fy + R[mb, 2, 1] * fz
-                    lz = R[mb, 0, 2] * fx + R[mb, 1, 2] * fy + R[mb, 2, 2] * fz
-                    T[mb, 0] += ry * lz - rz * ly
-                    T[mb, 1] += rz * lx - rx * lz
-                    T[mb, 2] += rx * ly - ry * lx
+                Gx += gx; Gy += gy; Gz += gz
+                Hx += psy * gz - psz * gy
+                Hy += psz * gx - psx * gz
+                Hz += psx * gy - psy * gx
                 e_tot += en + es; p_tot += pn + pf
                 nc += 1
-                tg = poly_tag[j]
-                if tg == 0:
-                    t0 += 1
-                elif tg == 1:
-                    t1 += 1
-                elif tg == 2:
-                    t2 += 1
-                fsx += fx; fsy += fy; fsz += fz
                 if d > ppen:
                     ppen = d
+        # f = R_s G (world) on the master at the points, -f on the slave: T_s -= H (slave
+        # frame moments about its origin); T_m += M (H - t x G) (moments about the master's
+        # origin, t = R_s^T (x_m - x_s), turned into the master body frame)
+        fx = s00 * Gx + s01 * Gy + s02 * Gz
+        fy = s10 * Gx + s11 * Gy + s12 * Gz
+        fz = s20 * Gx + s21 * Gy + s22 * Gz
+        if nc > 0:
+            if sb >= 0:
+                F[sb, 0] -= fx; F[sb, 1] -= fy; F[sb, 2] -= fz
+                T[sb, 0] -= Hx; T[sb, 1] -= Hy; T[sb, 2] -= Hz
+            if mb >= 0:
+                lx = Hx - (ty * Gz - tz * Gy)
+                ly = Hy - (tz * Gx - tx * Gz)
+                lz = Hz - (tx * Gy - ty * Gx)
+                # M = R_m^T R_s: M_ij = sum_k R_m[k, i] R_s[k, j]
+                F[mb, 0] += fx; F[mb, 1] += fy; F[mb, 2] += fz
+                T[mb, 0] += ((m00 * s00 + m10 * s10 + m20 * s20) * lx + (m00 * s01 + m10 * s11 + m20 * s21) * ly
+                             + (m00 * s02 + m10 * s12 + m20 * s22) * lz)
+                T[mb, 1] += ((m01 * s00 + m11 * s10 + m21 * s20) * lx + (m01 * s01 + m11 * s11 + m21 * s21) * ly
+                             + (m01 * s02 + m11 * s12 + m21 * s22) * lz)
+                T[mb, 2] += ((m02 * s00 + m12 * s10 + m22 * s20) * lx + (m02 * s01 + m12 * s11 + m22 * s21) * ly
+                             + (m02 * s02 + m12 * s12 + m22 * s22) * lz)
         if commit:
             pair_contacts[p] = nc
             pair_tag_contacts[p, 0] = t0; pair_tag_contacts[p, 1] = t1; pair_tag_contacts[p, 2] = t2
-            pair_force[p, 0] = fsx; pair_force[p, 1] = fsy; pair_force[p, 2] = fsz
+            pair_force[p, 0] = fx; pair_force[p, 1] = fy; pair_force[p, 2] = fz
             pair_max_pen[p] = ppen
         n_tot += nc
         if ppen > pen:
@@ -586,15 +733,16 @@ def find_contacts(cm, cs, pair, x, R, use_tree=None, skin_path=False):
         _pair_claims_py(cm, cs, pair, x, R)
     else:
         _set_xform(cs.xf, x, R, cm.m_body[ms], cm.s_body[ss])
+        _set_frame(cs.xf, cm.m_spatial[ms])
         search_pair(i0, i0 + m, cm.s_poly0[ss], cm.s_poly0[ss + 1], cm.m_sph_root[ms], cm.s_box_root[ss],
                     cm.d_max[pair], ut, cm.pts, cm.sph_c, cm.sph_r, cm.sph_child, cm.sph_pt, cm.box_min,
-                    cm.box_max, cm.box_child, cm.box_poly, cm.verts, cm.polys, cm.normals, cs.xf, cs.best_d,
+                    cm.box_max, cm.box_child, cm.box_poly, cm.verts, cm.polys, cm.planes, cs.xf, cs.best_d,
                     cs.best_poly, cs.bits, cs.stack, cs.counters, 0.0, cs.cand, 0, 0)
     k = np.nonzero(cs.best_poly[:m] >= 0)[0]
     j = cs.best_poly[k].copy(); d = cs.best_d[k].copy()
     cs.best_poly[k] = -1; cs.best_d[k] = np.inf; cs.bits[:] = 0
     xf = cs.xf
-    Rr = xf[:9].reshape(3, 3); t = xf[9:]
+    Rr = xf[:9].reshape(3, 3); t = xf[9:12]
     ps = cm.pts[i0 + k] @ Rr.T + t
     n = cm.normals[j]
     return dict(point=i0 + k, poly=j, depth=d, normal=n, position=ps + d[:, None] * n)

@@ -6,13 +6,17 @@ HULL_MASS, ARM_MASS, WHEEL_MASS = 25000.0, 75.26, 70.0   # kg (data sheet)
 STATIC_WHEEL_LOAD = (HULL_MASS + 12 * (ARM_MASS + WHEEL_MASS)) * G / 12.0  # N, ~21.86 kN
 
 
-def patch_sums(radius, n_circ, n_width, width, deflection, n_phase=64):
+def patch_sums(radius, n_circ, n_width, width, deflection, n_phase=64, spatial=False):
     """Phase-averaged discrete sums of a wheel pressed `deflection` (m) into a flat plane:
     S1 = <sum A_i d_i> (m^3), S0 = <sum_{d_i>0} A_i> (m^2), n0 = <number of points in contact>.
-    Averaged over n_phase rotations of the point ring within one angular spacing."""
+    Averaged over n_phase rotations of the point ring within one angular spacing (material
+    points turn with the wheel); spatial=True: the one phase of spatial points (they stay put,
+    wheel_points' phi_i, the one at the bottom when n_circ is a multiple of 4)."""
     A = 2 * np.pi * radius / n_circ * width / n_width
     s1 = s0 = n0 = 0.0
-    for ph in (np.arange(n_phase) + 0.5) / n_phase:
+    phases = np.zeros(1) if spatial else (np.arange(n_phase) + 0.5) / n_phase
+    n_phase = len(phases)
+    for ph in phases:
         phi = 2 * np.pi * (np.arange(n_circ) + ph) / n_circ
         d = deflection - radius * (1.0 + np.sin(phi))   # plane at z = -radius + deflection
         c = d > 0
@@ -22,7 +26,7 @@ def patch_sums(radius, n_circ, n_width, width, deflection, n_phase=64):
 
 def wheel_pan_parameters(n_circ=144, n_width=4, radius=0.35, width=0.22, load=STATIC_WHEEL_LOAD,
                          deflection=0.010, zeta=0.10, mass=WHEEL_MASS + ARM_MASS, s_p=0.2, mu=0.6,
-                         stick=1.0e-3, d_max=0.05):
+                         stick=1.0e-3, d_max=0.05, spatial=False):
     """Per-unit-area penalty/friction parameters for the wheel points of `wheel_points(radius,
     width, n_circ, n_width)` on a pan.
 
@@ -38,8 +42,9 @@ def wheel_pan_parameters(n_circ=144, n_width=4, radius=0.35, width=0.22, load=ST
     Defaults (n_circ=144, n_width=4): k_p ~ 9.1e7 N/m^3, c_p ~ 1.2e5 N s/m^3, k_a ~ 3.6e8 N/m^3,
     v_s ~ 0.15 m/s, s_p 0.2, mu 0.6, d_max 0.05 m. Returns a dict usable as a pair description
     (k_p c_p s_p mu k_a v_s d_max) plus the derived k_eff, c_eff, S0, S1, n_contact.
+    spatial: the points are spatial (kernel module docstring): the sums at their fixed phase.
     """
-    s1, s0, n0 = patch_sums(radius, n_circ, n_width, width, deflection)
+    s1, s0, n0 = patch_sums(radius, n_circ, n_width, width, deflection, spatial=spatial)
     k_p = load / s1
     k_eff = k_p * s0
     c_eff = 2.0 * zeta * np.sqrt(k_eff * mass)
