@@ -81,7 +81,7 @@ def build_sphere_tree(pts, node0, pt0):
 # taking a tuple increfs/decrefs every member), no array views, the transform xf is loaded into
 # locals once. Results go to best_d / best_poly / bits, indexed by k = master point - p0:
 #   best_poly[k] = -1 and best_d[k] = inf for every k not claimed (the caller must restore this
-#   after reading a claim, see kernel._take); bits[k >> 6] bit (k & 63) marks the claimed k.
+#   after reading a claim); bits[k >> 6] bit (k & 63) marks the claimed k.
 # Each kernel returns its counts and the claimed range (n_tests, n_visits, kmin, kmax, n_cand)
 # (kmin > kmax: nothing claimed; n_cand: candidates found, 0 unless skin > 0).
 @njit(cache=True, inline="always")
@@ -183,17 +183,9 @@ def _prism_box_dist2(px, py, pz, lx, ly, lz, hx, hy, hz, nx, ny, nz, d_max):
     return ex * ex + ey * ey + ez * ez
 
 
-@njit(cache=True, inline="always")
-def _claim(k, j, d, best_d, best_poly, bits):
-    """Keep the smallest depth per point; ties -> lowest polygon index (deterministic)."""
-    bp = best_poly[k]
-    if bp < 0:
-        best_d[k] = d
-        best_poly[k] = j
-        bits[k >> 6] |= np.uint64(1) << np.uint64(k & 63)
-    elif d < best_d[k] or (d == best_d[k] and j < bp):
-        best_d[k] = d
-        best_poly[k] = j
+# The claim rule, written out at each test site (an inlined call taking the three arrays would
+# cost a reference count pair per array per call): keep the smallest depth per point, ties ->
+# lowest polygon index (deterministic); the first claim of a point sets its bit.
 
 
 @njit(cache=True, inline="always")
@@ -225,7 +217,15 @@ def search_brute(pts, p0, p1, xf, verts, polys, planes, q0, q1, lo0, lo1, lo2, h
                 ntest += 1
                 d = point_poly(px, py, pz, j, planes, d_max)
                 if d > 0.0:
-                    _claim(k, j, d, best_d, best_poly, bits)
+                    # _claim written out (an inlined call taking arrays costs a reference count pair per call)
+                    bp = best_poly[k]
+                    if bp < 0:
+                        best_d[k] = d
+                        best_poly[k] = j
+                        bits[k >> 6] |= np.uint64(1) << np.uint64(k & 63)
+                    elif d < best_d[k] or (d == best_d[k] and j < bp):
+                        best_d[k] = d
+                        best_poly[k] = j
                     if k < kmin:
                         kmin = k
                     kmax = k
@@ -259,7 +259,15 @@ def search_brute(pts, p0, p1, xf, verts, polys, planes, q0, q1, lo0, lo1, lo2, h
                 cand[c0 + nc, 0] = k; cand[c0 + nc, 1] = j
             nc += 1
             if d > 0.0:
-                _claim(k, j, d, best_d, best_poly, bits)
+                # _claim written out (an inlined call taking arrays costs a reference count pair per call)
+                bp = best_poly[k]
+                if bp < 0:
+                    best_d[k] = d
+                    best_poly[k] = j
+                    bits[k >> 6] |= np.uint64(1) << np.uint64(k & 63)
+                elif d < best_d[k] or (d == best_d[k] and j < bp):
+                    best_d[k] = d
+                    best_poly[k] = j
                 if k < kmin:
                     kmin = k
                 kmax = k
@@ -331,7 +339,15 @@ def search_tree(pts, p0, p1, sph_c, sph_r, sph_child, sph_pt, s_root,
                     d = point_poly(cx, cy, cz, j, planes, d_max)
                 if d > 0.0:
                     k = sph_pt[s] - p0
-                    _claim(k, j, d, best_d, best_poly, bits)
+                    # _claim written out (an inlined call taking arrays costs a reference count pair per call)
+                    bp = best_poly[k]
+                    if bp < 0:
+                        best_d[k] = d
+                        best_poly[k] = j
+                        bits[k >> 6] |= np.uint64(1) << np.uint64(k & 63)
+                    elif d < best_d[k] or (d == best_d[k] and j < bp):
+                        best_d[k] = d
+                        best_poly[k] = j
                     if k < kmin:
                         kmin = k
                     if k > kmax:

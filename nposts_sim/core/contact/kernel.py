@@ -56,8 +56,7 @@ import numpy as np
 from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
 
-from .bvh import (EPS, N_PLANE, _claim, build_box_tree, build_sphere_tree, point_poly, polygon_planes,
-                  search_brute, search_tree)
+from .bvh import EPS, N_PLANE, build_box_tree, build_sphere_tree, polygon_planes, search_brute, search_tree
 from .friction import asperity_3
 from .geometry import N_TAGS, PolySurface
 from .normal import normal_force
@@ -374,9 +373,25 @@ def cand_claims(pts, p0, xf, verts, polys, planes, d_max, cand, c0, nc, best_d, 
         px = a0 * qx + a1 * qy + a2 * qz + t0
         py = a3 * qx + a4 * qy + a5 * qz + t1
         pz = a6 * qx + a7 * qy + a8 * qz + t2
-        d = point_poly(px, py, pz, j, planes, d_max)
+        # point_poly written out (one reference count pair less per candidate)
+        d = planes[j, 3] - (px * planes[j, 0] + py * planes[j, 1] + pz * planes[j, 2])
+        if not (d > 0.0 and d <= d_max):
+            continue
+        if (planes[j, 4] * px + planes[j, 5] * py + planes[j, 6] * pz - planes[j, 7] < 0.0
+                or planes[j, 9] * px + planes[j, 10] * py + planes[j, 11] * pz - planes[j, 12] < 0.0
+                or planes[j, 14] * px + planes[j, 15] * py + planes[j, 16] * pz - planes[j, 17] < 0.0
+                or planes[j, 19] * px + planes[j, 20] * py + planes[j, 21] * pz - planes[j, 22] < 0.0):
+            continue
         if d > 0.0:
-            _claim(k, j, d, best_d, best_poly, bits)
+            # _claim written out (an inlined call taking arrays costs a reference count pair per call)
+            bp = best_poly[k]
+            if bp < 0:
+                best_d[k] = d
+                best_poly[k] = j
+                bits[k >> 6] |= np.uint64(1) << np.uint64(k & 63)
+            elif d < best_d[k] or (d == best_d[k] and j < bp):
+                best_d[k] = d
+                best_poly[k] = j
             if k < kmin:
                 kmin = k
             if k > kmax:
