@@ -56,15 +56,19 @@ contact:
   stick_m: 1.0e-3
   n_circ: 144                           # points around the tread
   n_width: 4                            # points across the tread
-  # choice: contact points on the lower 120 deg of the tread only, fixed below the wheel centre
-  # (they do not turn with the wheel; core/contact/kernel.py "Spatial points"); 360 = points on
-  # the whole tyre turning with it. Why 120: a tread point 60 deg from the bottom is
-  # 0.35 (1 - cos 60 deg) = 0.175 m above the lowest one, i.e. 0.165 m above the plate at the
-  # 10 mm static sink: above the rail tops (0.12 m) and the stop tops (0.08 m) until the wheel
-  # sinks 45 mm (4.5x static) into the plate. Touches measured from the data-sheet geometry:
-  # the stop (r 0.04 m) at acos((0.34 - 0.04) / 0.39) = 40 deg from the bottom, the rail top
-  # at acos((0.34 - 0.12) / 0.35) = 51 deg
-  lower_arc_deg: 120.0
+  # choice: 360 = contact points on the whole tyre, turning with the wheel (the paper's material
+  # points, the study's reference). The option contact_arc_deg: 120 puts them on the lower
+  # 120 deg only, fixed below the wheel centre (core/contact/kernel.py "Spatial points"). Why
+  # 120 is enough: a tread point 60 deg from the bottom is 0.35 (1 - cos 60 deg) = 0.175 m above
+  # the lowest one, i.e. 0.165 m above the plate at the 10 mm static sink: above the rail tops
+  # (0.12 m) and the stop tops (0.08 m) until the wheel sinks 45 mm (4.5x static) into the
+  # plate; touches from the data-sheet geometry: a stop (r 0.04 m) at acos((0.34 - 0.04) / 0.39)
+  # = 40 deg from the bottom, a rail top at acos((0.34 - 0.12) / 0.35) = 51 deg. Measured in
+  # the study: no cheaper here (the wheels turn little on the rig, so the candidate lists of
+  # the whole tyre are rebuilt in ~1 % of the passes; the cost is the ~44 contacts per wheel,
+  # the same in both), and its arm angles differ from the whole tyre's (friction stretch on
+  # fixed points, see the kernel docstring)
+  lower_arc_deg: 360.0
   # Coulomb-element saturation speed: the asperity spring carries stick, this element damps
   # the stick mode (about half critical on the wheel's tangential effective mass)
   slip_speed_mps: 0.5

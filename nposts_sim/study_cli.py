@@ -19,7 +19,7 @@ QUICK_RUNS = ("shake_40mm_1.0hz",)
 # knob -> list of (label, rig options, solver options, effects to drop)
 KNOBS = {
     "time step (fraction of the stable limit)": [
-        (f"dt x{f}", {}, {"safety": 0.8 * f}, ()) for f in (1.0, 0.5, 0.25)],
+        (f"dt x{f}", {}, {"safety": 0.8 * f}, ()) for f in (1.25, 1.0, 0.5, 0.25)],
     "joint penalty stiffness (N/m)": [
         (f"k {k:.0e}", {"joint_stiffness": k}, {}, ()) for k in (5e6, 2e7, 8e7)],
     "contact penalty stiffness (x data-sheet value)": [
@@ -27,6 +27,8 @@ KNOBS = {
     "contact points per wheel": [
         (f"{n * w} pts", {"contact_points_around": n, "contact_points_across": w}, {}, ())
         for n, w in ((36, 2), (72, 3), (144, 4))],
+    "contact points on": [("whole tyre", {"contact_arc_deg": 360.0}, {}, ()),
+                          ("lower 120 deg", {"contact_arc_deg": 120.0}, {}, ())],
     "contact search": [("tree", {"contact_search": "tree"}, {}, ()),
                        ("brute force", {"contact_search": "brute_force"}, {}, ())],
     "torsion-bar damping form": [("implicit", {"damping_mode": "implicit"}, {}, ()),
@@ -35,7 +37,7 @@ KNOBS = {
                 ("no stops", {}, {}, ("stops",)), ("bolted wheels", {"variant": "bolted"}, {}, ())],
 }
 QUICK_KNOBS = {k: KNOBS[k] for k in ("time step (fraction of the stable limit)",
-                                     "contact points per wheel", "torsion-bar damping form",
+                                     "contact points per wheel", "contact points on", "torsion-bar damping form",
                                      "effects")}
 
 
@@ -104,7 +106,9 @@ def study(out, quick=False):
     duration = 6.0 if quick else 9.0
     repeats = 1 if quick else 3
     print(f"reference: dt = 1/4 of the stable limit, {'144x4' if quick else '288x6'} contact points")
-    ref_opts = {} if quick else {"contact_points_around": 288, "contact_points_across": 6}
+    ref_opts = {"contact_arc_deg": 360.0}
+    if not quick:
+        ref_opts.update(contact_points_around=288, contact_points_across=6)
     ref, _ = _run_setting(_scene(ref_opts, {"safety": 0.2}, ()), runs, 1, duration)
     table = []
     for knob, settings in knobs.items():
