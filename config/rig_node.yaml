@@ -16,6 +16,9 @@ rig_node:
     marker_rate_hz: 20.0      # vehicle/markers, wall clock
     diagnostics_rate_hz: 1.0  # /diagnostics, wall clock
     frame_id: world           # fixed frame of the markers (REP-103: x forward, y left, z up)
+    command_level: displacement  # servo-hydraulic scenes only: displacement (the post inputs are the servo
+                              # setpoints) | valve (12 normalised valve commands on valve_commands_topic);
+                              # the inputs of the other level are rejected (wrong_level). Ideal posts: displacement
     post_commands_topic: rig/post_commands        # std_msgs/Float64MultiArray in
     post_trajectory_topic: rig/post_trajectory    # trajectory_msgs/JointTrajectory in
     post_setpoints_topic: rig/post_setpoints      # sensor_msgs/JointState in
@@ -24,3 +27,8 @@ rig_node:
     markers_topic: vehicle/markers                # visualization_msgs/MarkerArray out
     clock_topic: /clock                           # rosgraph_msgs/Clock out
     diagnostics_topic: /diagnostics               # diagnostic_msgs/DiagnosticArray out
+    # servo-hydraulic scenes only (none of these exist for ideal posts):
+    valve_commands_topic: rig/valve_commands      # std_msgs/Float64MultiArray in, 12 valve commands in [-1, 1]
+    estop_topic: rig/estop                        # std_msgs/Bool in, true = e-stop engaged
+    servo_states_topic: rig/servo_states          # sensor_msgs/JointState out: displacement, velocity, load cell
+    hydraulic_states_topic: rig/hydraulic_states  # std_msgs/Float64MultiArray out: 9 quantities x 12 posts

@@ -17,7 +17,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.serialization import deserialize_message
 from rclpy.waitable import NumberOfEntities, Waitable
 
-__all__ = ["COMMAND_QOS", "STATE_QOS", "CLOCK_QOS", "DIAGNOSTICS_QOS", "MARKER_QOS",
+__all__ = ["COMMAND_QOS", "STATE_QOS", "CLOCK_QOS", "DIAGNOSTICS_QOS", "MARKER_QOS", "ESTOP_QOS",
+           "ESTOP_LATCHED_QOS",
            "declare_parameter_table", "GidSubscription", "gid_hex"]
 
 # Commands and states: the rclcpp SystemDefaultsQoS that ros2_control's forward_command_controller,
@@ -31,6 +32,18 @@ CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                        reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 DIAGNOSTICS_QOS = COMMAND_QOS  # diagnostic_updater / aggregator: reliable, volatile
 MARKER_QOS = COMMAND_QOS        # RViz MarkerArray display default: reliable, volatile
+# E-stop (std_msgs/Bool, a level: true = engaged) is read by two subscriptions on one topic.
+# A volatile reader matches every reliable publisher (`ros2 topic pub`, rclpy/rclcpp defaults);
+# a transient-local ("latched") reader also gets the last value of a latched publisher (a button
+# node offering transient local) when the rig node starts after the button was pressed. A
+# transient-local reader alone would not match volatile publishers at all, a volatile one alone
+# would miss a press made before it started. The level is handled idempotently, so a latched
+# publisher's samples arriving on both readers do no harm.
+ESTOP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+ESTOP_LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                               reliability=ReliabilityPolicy.RELIABLE,
+                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def declare_parameter_table(node, table: dict) -> dict:

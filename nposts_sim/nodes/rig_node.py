@@ -3,7 +3,10 @@
 Inputs (one adapter each in msg_adapters): forward commands (Float64MultiArray), joint
 trajectories, by-name setpoints (JointState). Outputs: post and road-arm JointStates and
 /clock once per sample, /diagnostics at 1 Hz, markers at about 20 Hz. Services ~/reset,
-~/pause, ~/step. See docs/ros-interface.md for the table of topics, QoS and units.
+~/pause, ~/step. Scenes with servo-hydraulic posts (RigSession.hydraulic) add a valve-command
+input, the e-stop topic, per-post servo and hydraulic feedback once per sample, the interlock
+state in /diagnostics and the services ~/estop, ~/hydraulics, ~/clear_trip; ideal-post scenes
+create none of these. See docs/ros-interface.md for the table of topics, QoS and units.
 """
 import math
 import sys
@@ -14,23 +17,26 @@ from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Bool, Float64MultiArray
 from std_srvs.srv import SetBool, Trigger
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import MarkerArray
 
 from msg_adapters import AdapterError
 from msg_adapters.diagnostics import ERROR, OK, STALE, WARN, diagnostic_array, status_msg
+from msg_adapters.hydraulics import (estop_requested, hydraulic_states_msg, hydraulics_level,
+                                     valve_u_from_msg)
 from msg_adapters.joint_state import joint_state_msg, setpoints_from_msg
 from msg_adapters.joint_trajectory import Trajectory, sample_trajectory, trajectory_from_msg
 from msg_adapters.markers import marker_array
 from msg_adapters.post_commands import post_z_from_msg
 from msg_adapters.stamps import clock_msg, time_s
 
-from ._common import (CLOCK_QOS, COMMAND_QOS, DIAGNOSTICS_QOS, MARKER_QOS, STATE_QOS,
-                      GidSubscription, declare_parameter_table, gid_hex, run_node)
+from ._common import (CLOCK_QOS, COMMAND_QOS, DIAGNOSTICS_QOS, ESTOP_LATCHED_QOS, ESTOP_QOS, MARKER_QOS,
+                      STATE_QOS, GidSubscription, declare_parameter_table, gid_hex, run_node)
 
 MODES = ("realtime", "fast", "lockstep")
+COMMAND_LEVELS = ("displacement", "valve")
 
 # name -> (default, description); the one place parameters are declared (config/rig_node.yaml).
 PARAMETERS = {
@@ -44,6 +50,8 @@ PARAMETERS = {
     "marker_rate_hz": (20.0, "vehicle/markers publication rate (wall clock)"),
     "diagnostics_rate_hz": (1.0, "/diagnostics publication rate (wall clock)"),
     "frame_id": ("world", "fixed frame of the markers (REP-103, z up)"),
+    "command_level": ("displacement", "hydraulic scenes: displacement (post inputs are servo setpoints) | "
+                                      "valve (raw valve commands on valve_commands_topic)"),
     "post_commands_topic": ("rig/post_commands", "Float64MultiArray input"),
     "post_trajectory_topic": ("rig/post_trajectory", "JointTrajectory input"),
     "post_setpoints_topic": ("rig/post_setpoints", "JointState setpoint input"),
@@ -52,10 +60,17 @@ PARAMETERS = {
     "markers_topic": ("vehicle/markers", "MarkerArray output"),
     "clock_topic": ("/clock", "rosgraph_msgs/Clock output, once per sample"),
     "diagnostics_topic": ("/diagnostics", "DiagnosticArray output"),
+    "valve_commands_topic": ("rig/valve_commands", "Float64MultiArray input, 12 normalised valve commands (hydraulic)"),
+    "estop_topic": ("rig/estop", "std_msgs/Bool input, true = e-stop engaged (hydraulic)"),
+    "servo_states_topic": ("rig/servo_states", "JointState output: displacement, velocity, load-cell force (hydraulic)"),
+    "hydraulic_states_topic": ("rig/hydraulic_states", "Float64MultiArray output, 9 quantities x 12 posts (hydraulic)"),
 }
 
 REJECT_REASONS = ("non_finite", "wrong_length", "unknown_joint", "duplicate_joint", "bad_time",
                   "stale_stamp", "envelope", "authority", "faulted")
+# hydraulic scenes only: input of the other command level, hydraulics off/stopping, tripped
+HYDRAULIC_REJECT_REASONS = ("wrong_level", "hydraulics_off", "tripped")
+ACCEPTING = ("running", "starting")  # hydraulics states in which commands are taken
 
 
 def _solver_errors() -> tuple:
@@ -138,11 +153,18 @@ class RigNode(Node):
             raise ValueError(f"watchdog_action must be hold or neutral, got {p['watchdog_action']!r}")
         if not p["publish_rate_hz"] > 0.0 or not p["command_timeout_s"] > 0.0:
             raise ValueError("publish_rate_hz and command_timeout_s must be > 0")
+        if p["command_level"] not in COMMAND_LEVELS:
+            raise ValueError(f"command_level must be one of {COMMAND_LEVELS}, got {p['command_level']!r}")
         self.mode = p["mode"]
         if session is None:
             from nposts_sim.rig.session import RigSession
             session = RigSession(scene=p["scene"] or None, sample_rate_hz=p["publish_rate_hz"])
         self.session = session
+        self.hydraulic = bool(getattr(session, "hydraulic", False))
+        self.level = p["command_level"]
+        if self.level == "valve" and not self.hydraulic:
+            raise ValueError(f"command_level valve needs a scene with servo-hydraulic posts; "
+                             f"scene {p['scene'] or 'default'!r} has ideal posts")
         self.faults_caught = _solver_errors()
         self.post_names = list(session.post_names)
         self.arm_names = list(session.arm_names)
@@ -152,7 +174,11 @@ class RigNode(Node):
         self.shaper = make_shaper(env, session.sample_period, n)
         self.setpoint = Setpoint(n)
         self.authority = Authority(p["command_timeout_s"])
-        self.rejected = dict.fromkeys(REJECT_REASONS, 0)
+        self.rejected = dict.fromkeys(REJECT_REASONS + (HYDRAULIC_REJECT_REASONS if self.hydraulic else ()), 0)
+        self.valve_u = np.zeros(n)         # valve level: the held valve command
+        self.estop_engaged = False         # last value on the e-stop topic
+        self.trips = 0
+        self.hyd = session.hydraulics_state() if self.hydraulic else None
         self.clamped = 0
         self.faults = 0
         self.fault = ""
@@ -181,6 +207,16 @@ class RigNode(Node):
         self.create_service(Trigger, "~/reset", self._srv_reset)
         self.create_service(SetBool, "~/pause", self._srv_pause)
         self.create_service(Trigger, "~/step", self._srv_step)
+        if self.hydraulic:  # nothing of this exists for ideal posts
+            self.pub_servo = self.create_publisher(JointState, p["servo_states_topic"], STATE_QOS)
+            self.pub_hyd = self.create_publisher(Float64MultiArray, p["hydraulic_states_topic"], STATE_QOS)
+            self.subs.append(GidSubscription(self, Float64MultiArray, p["valve_commands_topic"], COMMAND_QOS,
+                                             self._on_valve))
+            self.create_subscription(Bool, p["estop_topic"], self._on_estop, ESTOP_QOS)
+            self.create_subscription(Bool, p["estop_topic"], self._on_estop, ESTOP_LATCHED_QOS)
+            self.create_service(Trigger, "~/estop", self._srv_estop)
+            self.create_service(SetBool, "~/hydraulics", self._srv_hydraulics)
+            self.create_service(Trigger, "~/clear_trip", self._srv_clear_trip)
         if self.mode == "realtime":
             self.create_timer(session.sample_period, self._tick_realtime)
         elif self.mode == "fast":
@@ -189,7 +225,9 @@ class RigNode(Node):
         self.create_timer(1.0 / p["marker_rate_hz"], self._publish_markers)
         self.get_logger().info(
             f"rig_node ready: mode={self.mode}, {p['publish_rate_hz']} samples/s, "
-            f"envelope +-{self.stroke} m, {self.speed} m/s, {self.accel} m/s^2 ({p['envelope_policy']})")
+            f"envelope +-{self.stroke} m, {self.speed} m/s, {self.accel} m/s^2 ({p['envelope_policy']})"
+            + (f"; servo-hydraulic posts, command level {self.level}, hydraulics {self.hyd['state']}"
+               if self.hydraulic else "; ideal posts"))
 
     # --- time loop ------------------------------------------------------------------------
     def _advance(self) -> bool:
@@ -198,10 +236,13 @@ class RigNode(Node):
             return False
         s = self.session
         t_next = s.t + s.sample_period
-        target = np.clip(self.setpoint.at(t_next), -self.stroke, self.stroke)
-        z = self.shaper.step(target).copy()  # the shaper reuses its buffer
         try:
-            sample = s.advance(z, 1)
+            if self.level == "valve":
+                sample = s.advance_valve(self.valve_u, 1)
+            else:
+                target = np.clip(self.setpoint.at(t_next), -self.stroke, self.stroke)
+                z = self.shaper.step(target).copy()  # the shaper reuses its buffer
+                sample = s.advance(z, 1)
         except self.faults_caught as exc:
             self.fault = f"{type(exc).__name__}: {exc}"
             self.faults += 1
@@ -216,7 +257,54 @@ class RigNode(Node):
                                                sample.post_v, sample.post_force))
         self.pub_arms.publish(joint_state_msg(sample.t, self.arm_names, sample.arm_angle,
                                               sample.arm_rate, sample.arm_torque))
+        if self.hydraulic:
+            h = sample.hydraulics
+            self.pub_servo.publish(joint_state_msg(sample.t, self.post_names, h.displacement, h.velocity,
+                                                   h.load_force))
+            self.pub_hyd.publish(hydraulic_states_msg(sample.t, self.post_names, h))
+            self._refresh_hydraulics(h.displacement)
         return True
+
+    # --- hydraulics (hydraulic scenes only) ------------------------------------------------
+    def _refresh_hydraulics(self, displacement=None) -> None:
+        """Read the interlock state after a sample or a service; act on a change. While the
+        hydraulics are off or tripped the command follows the posts (bumpless restart)."""
+        old, new = self.hyd, self.session.hydraulics_state()
+        self.hyd = new
+        if new["state"] != old["state"]:
+            if new["state"] == "tripped":
+                self.trips += 1
+                self.get_logger().error(
+                    f"hydraulics tripped at t={self.session.t:.4f} s: {new['reason']}"
+                    + (f" ({new['post']})" if new.get("post") else "")
+                    + "; posts settle under the vehicle, commands rejected until ~/clear_trip")
+            else:
+                self.get_logger().info(f"hydraulics {old['state']} -> {new['state']}"
+                                       + (f" ({new['reason']})" if new.get("reason") else ""))
+        if new["state"] in ("off", "tripped"):
+            if displacement is None:
+                displacement = self.session.sample().hydraulics.displacement
+            self._follow_posts(displacement, f"hydraulics {new['state']}")
+        if new["state"] != old["state"]:
+            self._publish_diagnostics()
+
+    def _follow_posts(self, displacement, source: str) -> None:
+        """Drop the command: setpoint and shaper at the measured displacement, valves centred."""
+        z = np.clip(np.asarray(displacement, dtype=float), -self.stroke, self.stroke)
+        self.setpoint.hold(z, source)
+        self.shaper.reset(z)
+        self.valve_u[:] = 0.0
+
+    def _estop(self, reason: str) -> None:
+        if self.hyd["state"] != "tripped":  # first-out: an earlier trip keeps its reason
+            self.session.estop(reason)
+        self._refresh_hydraulics()
+
+    def _hyd_text(self) -> str:
+        h = self.hyd
+        return (f"hydraulics {h['state']}" + (f": {h['reason']}" if h.get("reason") else "")
+                + (f" ({h['post']})" if h.get("post") else "")
+                + (", e-stop engaged" if self.estop_engaged else ""))
 
     def _check_watchdog(self) -> None:
         if self.last_command_wall is None or self.watchdog_tripped:
@@ -225,6 +313,11 @@ class RigNode(Node):
             return
         if time.monotonic() - self.last_command_wall > self.params["command_timeout_s"]:
             self.watchdog_tripped = True
+            if self.level == "valve":  # a held valve opening would drive the posts to the end
+                self.valve_u[:] = 0.0
+                self.setpoint.source = "watchdog (valves centred)"
+                self.get_logger().warn(f"no command for {self.params['command_timeout_s']} s: valves centred")
+                return
             action = self.params["watchdog_action"]
             hold_at = self.shaper.z.copy() if action == "hold" else np.zeros(len(self.post_names))
             self.setpoint.hold(hold_at, f"watchdog ({action})")
@@ -263,10 +356,20 @@ class RigNode(Node):
         self.get_logger().warn(f"rejected command on {topic} ({reason}): {detail}",
                                throttle_duration_sec=1.0)
 
-    def _admit(self, gid: bytes, topic: str) -> bool:
+    def _admit(self, gid: bytes, topic: str, level: str = "displacement") -> bool:
         if self.fault:
             self._reject("faulted", topic, "solver fault, call ~/reset")
             return False
+        if self.hydraulic:
+            if level != self.level:
+                self._reject("wrong_level", topic, f"command_level is {self.level}, this input is for {level}")
+                return False
+            if self.hyd["state"] == "tripped":
+                self._reject("tripped", topic, self._hyd_text() + ": call ~/clear_trip")
+                return False
+            if self.hyd["state"] not in ACCEPTING:
+                self._reject("hydraulics_off", topic, self._hyd_text() + ": call ~/hydraulics true")
+                return False
         if not self.authority.may_command(gid, time.monotonic()):
             self._reject("authority", topic, f"posts held by publisher {gid_hex(self.authority.holder)}, "
                                              f"not {gid_hex(gid)}")
@@ -305,6 +408,38 @@ class RigNode(Node):
             return
         self.setpoint.hold(z, topic)
         self._accepted(gid)
+
+    def _on_valve(self, msg, gid: bytes, _stamp_ns: int) -> None:
+        topic = self.params["valve_commands_topic"]
+        if not self._admit(gid, topic, "valve"):
+            return
+        try:
+            u = valve_u_from_msg(msg, len(self.post_names))
+        except AdapterError as exc:
+            return self._reject(exc.reason, topic, str(exc))
+        if np.any(np.abs(u) > 1.0):
+            if self.params["envelope_policy"] == "reject":
+                return self._reject("envelope", topic, f"|u| = {np.max(np.abs(u)):.4f} beyond 1")
+            self.clamped += 1
+            u = np.clip(u, -1.0, 1.0)
+        self.valve_u = u
+        self.setpoint.source = topic
+        self._accepted(gid)
+
+    def _on_estop(self, msg) -> None:
+        """Any publisher may stop the rig (no control authority); the level is idempotent."""
+        engaged = estop_requested(msg)
+        if engaged == self.estop_engaged:
+            return
+        self.estop_engaged = engaged
+        topic = self.params["estop_topic"]
+        if engaged:
+            self.get_logger().error(f"e-stop engaged on {topic}")
+            self._estop(f"e-stop ({topic})")
+        else:
+            self.get_logger().warn(f"e-stop released on {topic}: hydraulics stay off until ~/clear_trip "
+                                   f"and ~/hydraulics true")
+            self._publish_diagnostics()
 
     def _on_setpoints(self, msg, gid: bytes, _stamp_ns: int) -> None:
         topic = self.params["post_setpoints_topic"]
@@ -363,6 +498,9 @@ class RigNode(Node):
 
     # --- services -------------------------------------------------------------------------
     def _srv_reset(self, _req, res):
+        if self.hydraulic and self.estop_engaged:
+            res.success, res.message = False, f"e-stop engaged on {self.params['estop_topic']}: release it first"
+            return res
         self.session.reset()
         self.shaper.reset()
         self.setpoint = Setpoint(len(self.post_names))
@@ -375,6 +513,47 @@ class RigNode(Node):
         self._diag_t = self.session.t
         self.pub_clock.publish(clock_msg(self.session.t))
         res.success, res.message = True, f"settled state, t = {self.session.t:.6f} s; /clock restarted"
+        if self.hydraulic:
+            self.valve_u[:] = 0.0
+            self._refresh_hydraulics()
+            res.message += "; " + self._hyd_text()
+        return res
+
+    def _srv_estop(self, _req, res):
+        self._estop("e-stop (service ~/estop)")
+        res.success, res.message = True, self._hyd_text()
+        return res
+
+    def _srv_hydraulics(self, req, res):
+        state = self.hyd["state"]
+        res.success = False
+        if self.fault:
+            res.message = f"faulted: {self.fault} (call ~/reset)"
+        elif req.data and self.estop_engaged:
+            res.message = f"e-stop engaged on {self.params['estop_topic']}: release it, then ~/clear_trip"
+        elif req.data and state == "tripped":
+            res.message = self._hyd_text() + ": call ~/clear_trip first"
+        else:
+            res.success = True
+            if req.data and state in ("off", "stopping"):
+                self._follow_posts(self.session.sample().hydraulics.displacement, "hydraulics starting")
+                self.session.start()
+            elif not req.data and state in ACCEPTING:
+                self.session.stop()
+            self._refresh_hydraulics()
+            res.message = self._hyd_text()
+        return res
+
+    def _srv_clear_trip(self, _req, res):
+        res.success = False
+        if self.estop_engaged:
+            res.message = f"e-stop engaged on {self.params['estop_topic']}: release it first"
+        elif self.hyd["state"] != "tripped":
+            res.message = f"not tripped ({self._hyd_text()})"
+        else:
+            self.session.clear_trip()
+            self._refresh_hydraulics()
+            res.success, res.message = True, f"trip cleared, {self._hyd_text()}; start with ~/hydraulics true"
         return res
 
     def _srv_pause(self, req, res):
@@ -423,8 +602,16 @@ class RigNode(Node):
                   "rejected_total": sum(self.rejected.values()), "clamped": self.clamped,
                   "faults": self.faults, "fault": self.fault or "none", "overruns": self.overruns}
         values.update({f"rejected_{k}": v for k, v in self.rejected.items()})
-        status = status_msg(f"{self.get_name()}: simulation", "nposts_sim", level, message, values)
-        self.pub_diag.publish(diagnostic_array(self.session.t, [status]))
+        statuses = [status_msg(f"{self.get_name()}: simulation", "nposts_sim", level, message, values)]
+        if self.hydraulic:
+            h = self.hyd
+            level, message = hydraulics_level(h)
+            statuses.append(status_msg(
+                f"{self.get_name()}: hydraulics", "nposts_sim", level, message,
+                {"state": h["state"], "reason": h.get("reason") or "none", "post": h.get("post") or "none",
+                 "supply_pressure_pa": float(h["supply_pressure_pa"]), "command_level": self.level,
+                 "estop_topic": "engaged" if self.estop_engaged else "released", "trips": self.trips}))
+        self.pub_diag.publish(diagnostic_array(self.session.t, statuses))
 
     def _publish_markers(self) -> None:
         if self.fault or self.pub_markers.get_subscription_count() == 0:

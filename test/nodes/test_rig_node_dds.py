@@ -270,6 +270,32 @@ class TestLockstep:
         _wait_sample(lockstep, 4)
 
 
+    def test_ideal_posts_have_no_hydraulic_interface(self, lockstep):
+        """No valve/e-stop input, no servo/hydraulic output, no hydraulic services or
+        diagnostics for a scene with ideal posts (rig_default)."""
+        node = lockstep.c.node
+        end = time.monotonic() + 10.0
+        while time.monotonic() < end:  # graph discovery: wait until the node's own topics show up
+            pubs = dict(node.get_publisher_names_and_types_by_node("rig_node", "/"))
+            if "/rig/post_states" in pubs:
+                break
+            time.sleep(0.05)
+        subs = dict(node.get_subscriber_names_and_types_by_node("rig_node", "/"))
+        srvs = dict(node.get_service_names_and_types_by_node("rig_node", "/"))
+        assert {"/rig/post_states", "/vehicle/road_arm_states", "/clock", "/diagnostics"} <= set(pubs)
+        assert {"/rig/post_commands", "/rig/post_trajectory", "/rig/post_setpoints"} <= set(subs)
+        assert "/rig_node/reset" in srvs
+        for name in ("/rig/servo_states", "/rig/hydraulic_states"):
+            assert name not in pubs
+        for name in ("/rig/valve_commands", "/rig/estop"):
+            assert name not in subs
+        for name in ("/rig_node/estop", "/rig_node/hydraulics", "/rig_node/clear_trip"):
+            assert name not in srvs
+        m = lockstep.diag.wait_for(lambda m: True, 5.0)
+        assert m is not None and [s.name for s in m.status] == ["rig_node: simulation"]
+        keys = set(_diag(m))
+        assert not {"rejected_wrong_level", "rejected_tripped", "rejected_hydraulics_off"} & keys
+
     def test_lockstep_idle_reports_stale_diagnostics(self, lockstep):
         lockstep.reset()
         status, v = lockstep.diag_where(lambda s, v: s.level == STALE)
@@ -380,3 +406,15 @@ def test_the_config_file_documents_every_parameter_with_its_default():
     from rig_dds import REPO
     doc = yaml.safe_load((REPO / "config" / "rig_node.yaml").read_text())["rig_node"]["ros__parameters"]
     assert doc == {k: d for k, (d, _) in PARAMETERS.items()}
+
+
+@pytest.mark.dds
+def test_valve_level_on_ideal_posts_is_a_parameter_error(tmp_path):
+    proc = NodeProcess({"mode": "lockstep", "command_level": "valve"}, tmp_path / "valve_ideal.log")
+    try:
+        code = proc.proc.wait(STARTUP_S)
+        log = proc.log()
+    finally:
+        proc.stop()
+    assert code == 2, log
+    assert "command_level valve needs a scene with servo-hydraulic posts" in log
