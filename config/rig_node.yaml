@@ -30,5 +30,4 @@ rig_node:
     # servo-hydraulic scenes only (none of these exist for ideal posts):
     valve_commands_topic: rig/valve_commands      # std_msgs/Float64MultiArray in, 12 valve commands in [-1, 1]
     estop_topic: rig/estop                        # std_msgs/Bool in, true = e-stop engaged
-    servo_states_topic: rig/servo_states          # sensor_msgs/JointState out: displacement, velocity, load cell
     hydraulic_states_topic: rig/hydraulic_states  # std_msgs/Float64MultiArray out: 9 quantities x 12 posts

@@ -1,5 +1,6 @@
 """Servo-hydraulic posts: valve commands in, per-post hydraulic feedback out, interlock state
-as a diagnostic status (std_msgs / diagnostic_msgs only).
+as a diagnostic status (std_msgs / diagnostic_msgs only). Motion and load-cell force travel in
+the posts' JointState (joint_state.py), as for ideal posts.
 
 Feedback message (std_msgs/Float64MultiArray, one per sample): a 2-D array quantity x post
 with a self-describing layout, the sample's time in front of it:

@@ -4,7 +4,7 @@ Inputs (one adapter each in msg_adapters): forward commands (Float64MultiArray),
 trajectories, by-name setpoints (JointState). Outputs: post and road-arm JointStates and
 /clock once per sample, /diagnostics at 1 Hz, markers at about 20 Hz. Services ~/reset,
 ~/pause, ~/step. Scenes with servo-hydraulic posts (RigSession.hydraulic) add a valve-command
-input, the e-stop topic, per-post servo and hydraulic feedback once per sample, the interlock
+input, the e-stop topic, the per-post hydraulic feedback once per sample, the interlock
 state in /diagnostics and the services ~/estop, ~/hydraulics, ~/clear_trip; ideal-post scenes
 create none of these. See docs/ros-interface.md for the table of topics, QoS and units.
 """
@@ -13,6 +13,7 @@ import sys
 import time
 
 import numpy as np
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
@@ -62,7 +63,6 @@ PARAMETERS = {
     "diagnostics_topic": ("/diagnostics", "DiagnosticArray output"),
     "valve_commands_topic": ("rig/valve_commands", "Float64MultiArray input, 12 normalised valve commands (hydraulic)"),
     "estop_topic": ("rig/estop", "std_msgs/Bool input, true = e-stop engaged (hydraulic)"),
-    "servo_states_topic": ("rig/servo_states", "JointState output: displacement, velocity, load-cell force (hydraulic)"),
     "hydraulic_states_topic": ("rig/hydraulic_states", "Float64MultiArray output, 9 quantities x 12 posts (hydraulic)"),
 }
 
@@ -160,7 +160,7 @@ class RigNode(Node):
             from nposts_sim.rig.session import RigSession
             session = RigSession(scene=p["scene"] or None, sample_rate_hz=p["publish_rate_hz"])
         self.session = session
-        self.hydraulic = bool(getattr(session, "hydraulic", False))
+        self.hydraulic = bool(session.hydraulic)
         self.level = p["command_level"]
         if self.level == "valve" and not self.hydraulic:
             raise ValueError(f"command_level valve needs a scene with servo-hydraulic posts; "
@@ -208,12 +208,16 @@ class RigNode(Node):
         self.create_service(SetBool, "~/pause", self._srv_pause)
         self.create_service(Trigger, "~/step", self._srv_step)
         if self.hydraulic:  # nothing of this exists for ideal posts
-            self.pub_servo = self.create_publisher(JointState, p["servo_states_topic"], STATE_QOS)
             self.pub_hyd = self.create_publisher(Float64MultiArray, p["hydraulic_states_topic"], STATE_QOS)
             self.subs.append(GidSubscription(self, Float64MultiArray, p["valve_commands_topic"], COMMAND_QOS,
                                              self._on_valve))
             self.create_subscription(Bool, p["estop_topic"], self._on_estop, ESTOP_QOS)
-            self.create_subscription(Bool, p["estop_topic"], self._on_estop, ESTOP_LATCHED_QOS)
+            # the latched reader does not match volatile publishers (the volatile reader above
+            # takes them): that is by design, so its incompatible-QoS event is not a warning
+            self.create_subscription(Bool, p["estop_topic"], self._on_estop, ESTOP_LATCHED_QOS,
+                                     event_callbacks=SubscriptionEventCallbacks(
+                                         incompatible_qos=lambda _e: self.get_logger().debug(
+                                             "volatile e-stop publisher: read by the volatile reader")))
             self.create_service(Trigger, "~/estop", self._srv_estop)
             self.create_service(SetBool, "~/hydraulics", self._srv_hydraulics)
             self.create_service(Trigger, "~/clear_trip", self._srv_clear_trip)
@@ -258,9 +262,7 @@ class RigNode(Node):
         self.pub_arms.publish(joint_state_msg(sample.t, self.arm_names, sample.arm_angle,
                                               sample.arm_rate, sample.arm_torque))
         if self.hydraulic:
-            h = sample.hydraulics
-            self.pub_servo.publish(joint_state_msg(sample.t, self.post_names, h.displacement, h.velocity,
-                                                   h.load_force))
+            h = sample.hydraulics  # post_states above already are displacement, velocity, load cell
             self.pub_hyd.publish(hydraulic_states_msg(sample.t, self.post_names, h))
             self._refresh_hydraulics(h.displacement)
         return True
@@ -533,15 +535,20 @@ class RigNode(Node):
             res.message = f"e-stop engaged on {self.params['estop_topic']}: release it, then ~/clear_trip"
         elif req.data and state == "tripped":
             res.message = self._hyd_text() + ": call ~/clear_trip first"
+        elif req.data and state == "stopping":
+            res.message = "hydraulics stopping: start them again once off"
         else:
-            res.success = True
-            if req.data and state in ("off", "stopping"):
-                self._follow_posts(self.session.sample().hydraulics.displacement, "hydraulics starting")
-                self.session.start()
-            elif not req.data and state in ACCEPTING:
-                self.session.stop()
+            try:
+                if req.data and state == "off":
+                    self._follow_posts(self.session.sample().hydraulics.displacement, "hydraulics starting")
+                    self.session.start()
+                elif not req.data and state in ACCEPTING:
+                    self.session.stop()
+                res.success = True
+            except ValueError as exc:  # the session's refusal, e.g. a trip raced the call
+                res.message = f"{exc}; "
             self._refresh_hydraulics()
-            res.message = self._hyd_text()
+            res.message = (res.message or "") + self._hyd_text()
         return res
 
     def _srv_clear_trip(self, _req, res):
@@ -551,7 +558,11 @@ class RigNode(Node):
         elif self.hyd["state"] != "tripped":
             res.message = f"not tripped ({self._hyd_text()})"
         else:
-            self.session.clear_trip()
+            try:  # refused by the session while a post is still beyond its displacement limit
+                self.session.clear_trip()
+            except ValueError as exc:
+                res.message = str(exc)
+                return res
             self._refresh_hydraulics()
             res.success, res.message = True, f"trip cleared, {self._hyd_text()}; start with ~/hydraulics true"
         return res

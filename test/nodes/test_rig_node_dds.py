@@ -285,8 +285,7 @@ class TestLockstep:
         assert {"/rig/post_states", "/vehicle/road_arm_states", "/clock", "/diagnostics"} <= set(pubs)
         assert {"/rig/post_commands", "/rig/post_trajectory", "/rig/post_setpoints"} <= set(subs)
         assert "/rig_node/reset" in srvs
-        for name in ("/rig/servo_states", "/rig/hydraulic_states"):
-            assert name not in pubs
+        assert "/rig/hydraulic_states" not in pubs
         for name in ("/rig/valve_commands", "/rig/estop"):
             assert name not in subs
         for name in ("/rig_node/estop", "/rig_node/hydraulics", "/rig_node/clear_trip"):
