@@ -453,3 +453,57 @@ def test_a_latched_estop_is_seen_by_a_node_started_after_it(tmp_path):
             assert rig.close() == 0, rig.proc.log()
     finally:
         c.close()
+
+
+def test_supply_pressure_loss_trips(tmp_path):
+    """A station whose supply follows its command slowly (time constant 2 s, ramp 0.2 s): after
+    1.5 s off the supply has decayed to ~9 MPa and the short start ramp ends with it still
+    below 70 % of nominal, so the loss interlock trips as the state becomes running (measured
+    offline: ~10 MPa at the end of the ramp). The node's bumpless command keeps the
+    following error small meanwhile, so the pressure interlock is the one that trips."""
+    scene = yaml.safe_load((REPO / "config" / "scenes" / f"{SCENE}.yaml").read_text())
+    scene["name"] = f"{SCENE}_slow_supply_test"
+    scene["hydraulics"] = {"station": {"ramp_s": 0.2, "supply_time_constant_s": 2.0},
+                           "actuators": [{"body": p} for p in POSTS]}
+    path = tmp_path / "rig_hydraulic_slow_supply.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    rig = HydRig(tmp_path, {"scene": str(path), "command_level": "displacement"}, "hyd_supply_client")
+    try:
+        rig.reset()
+        rig.command(rig.cmd, msg_from_post_z(np.zeros(12)))
+        assert rig.call(SetBool, "pause", SetBool.Request(data=True)).success
+        assert rig.call(SetBool, "hydraulics", SetBool.Request(data=False)).success
+        rig.step(int(0.2 * RATE) + int(1.5 * RATE))
+        _, _, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "off")
+        frac = HYD["station"]["pressure_loss_fraction"]
+        assert float(hv["supply_pressure_pa"]) < 0.6 * SUPPLY
+        assert rig.call(SetBool, "hydraulics", SetBool.Request(data=True)).success
+        rig.step(int(0.2 * RATE) + 3)
+        _, status, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "tripped")
+        assert float(hv["supply_pressure_pa"]) < frac * SUPPLY and hv["post"] == "none"
+        assert rig.call(SetBool, "pause", SetBool.Request(data=False)).success
+        _trip_and_sink(rig, "supply pressure loss")
+    finally:
+        assert rig.close() == 0, rig.proc.log()
+
+
+def test_valve_level_watchdog_centres_the_valves(tmp_path):
+    """Realtime, valve level: a valve command that stops arriving is not held (it would
+    drive the post to its end): after command_timeout_s the valves are centred."""
+    rig = HydRig(tmp_path, {"mode": "realtime", "command_level": "valve", "command_timeout_s": 0.5},
+                 "hyd_watchdog_client")
+    try:
+        rig.reset()
+        u = np.zeros(12)
+        u[0] = 0.05  # post_L1 up at ~5 cm/s: 25 mm over the timeout, far from any limit
+        rig.valve.publish(msg_from_valve_u(u))
+        assert rig.hyd.wait_for(lambda m: hydraulic_states_from_msg(m)[2]["valve_command"][0] == 0.05, 5.0)
+        v, status, _ = rig.diag_where(lambda v, h, hv: v["watchdog"] == "tripped", timeout=5.0)
+        assert v["command_source"] == "watchdog (valves centred)"
+        n = len(rig.hyd.msgs())
+        last = rig.hyd.wait_for(lambda m: True, 5.0, after=n + 40)  # 40 samples later
+        assert last is not None
+        h = hydraulic_states_from_msg(last)[2]
+        assert np.all(h["valve_command"] == 0.0) and abs(h["velocity"][0]) < 0.01
+    finally:
+        assert rig.close() == 0, rig.proc.log()
