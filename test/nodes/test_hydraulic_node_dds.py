@@ -2,11 +2,10 @@
 command levels, the per-post feedback, each interlock and the start/stop ramp, through the
 node's topics and services only.
 
-The displacement-limit and following-error trips run on the same scene with tighter limits
-(`_limits_scene`): with the defaults neither is reachable from the node's inputs - the end
-cushions (from 0.158 m) stop a post driven up by a full valve at 0.1585 m, short of the 0.160 m
-displacement limit, and the envelope's own steepest command (1 m/s, 30 m/s^2) leaves a loaded
-post at most ~20 mm behind, inside the 25 mm error limit (measured offline on rig_hydraulic).
+The following-error trip runs on the same scene with a tighter limit (`limits_scene`): with
+the default 25 mm it is not reachable from the node's inputs, as the envelope's own steepest
+command (1 m/s, 30 m/s^2) leaves a loaded post at most ~20 mm behind (measured offline on
+rig_hydraulic). The supply-pressure loss needs a station whose supply recovers slowly.
 
 Lockstep nodes: each accepted command advances one sample, a rejected one nothing; while the
 hydraulics are tripped or off (every command rejected) the tests advance the rig with
@@ -47,7 +46,8 @@ RAMP_S = HYD["station"]["ramp_s"]
 AREA = HYD["actuator"]["piston_area_m2"]
 PISTON_KG = HYD["actuator"]["piston_mass_kg"]
 G = 9.81
-LIMITS = {"displacement_limit_m": 0.12, "error_limit_m": 0.005}  # the tight-limits scene
+DISP_LIMIT = HYD["interlocks"]["displacement_limit_m"]
+ERROR_LIMIT = 0.005  # m, the tight-limit scene's following-error limit
 
 
 def _vehicle_weight_and_post_mass():
@@ -94,6 +94,7 @@ class HydRig:
     def reset(self):
         r = self.call(Trigger, "reset")
         assert r.success, r.message
+        assert self.call(SetBool, "pause", SetBool.Request(data=False)).success
         for box in (self.posts, self.hyd, self.diag):
             box.clear()
         self.k = 0
@@ -151,7 +152,7 @@ def _z(msg):
     return arrays_from_joint_state(msg, POSTS)[0]
 
 
-def _trip_and_sink(rig, trip_reason, post=None, n_steps=60):
+def _trip_and_sink(rig, trip_reason, post=None, n_steps=100):
     """After a trip: ERROR with the reason, every command rejected, then (paused) the posts
     sink under the vehicle's weight over the following samples."""
     _, status, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "tripped")
@@ -170,9 +171,10 @@ def _trip_and_sink(rig, trip_reason, post=None, n_steps=60):
     assert rig.call(SetBool, "pause", SetBool.Request(data=True)).success
     p0, h0 = rig.step(5)
     p1, h1 = rig.step(n_steps)
-    # sinking, not frozen: the open dump path lets each post down at Gd (W/A) / A = 0.07 m/s
-    # (config/hydraulics.yaml), 20 mm in 60 samples (0.29 s); at least half of that, as the
-    # pressure first decays (~16 ms) and a post that tripped moving up first stops
+    # sinking, not frozen: the pilot-operated dump opens as the supply decays (time constant
+    # 0.2 s) and then lets each post down at Gd (W/A) / A = 0.07 m/s (config/hydraulics.yaml):
+    # about 20 mm over these 100 samples (0.49 s); at least half of that, as a post that
+    # tripped moving up first stops
     assert np.all(h1["displacement"] < h0["displacement"] - 10e-3), (h0["displacement"], h1["displacement"])
     assert np.all(h1["velocity"] < 0.0)
     np.testing.assert_allclose(_z(p1), h1["displacement"], atol=1e-12)  # post_states say the same
@@ -245,6 +247,38 @@ class TestValveLevel:
         assert np.all(h["valve_command"] == -1.0)
         rig.diag_where(lambda v, s, hv: int(v["clamped"]) == int(before["clamped"]) + 1)
 
+    def test_displacement_limit_trips_when_a_valve_drives_a_post_up(self, rig):
+        rig.reset()
+        u = np.zeros(12)
+        u[2] = 0.5  # post_L3 up at ~0.5 m/s: beyond the 0.155 m limit (below the end cushions
+        # at 0.158 m) in ~0.3 s
+        z = []
+        for k in range(1, 400):
+            rig.valve.publish(msg_from_valve_u(u))
+            if rig.no_sample(k, 2.0):   # rejected: tripped at sample k - 1
+                break
+            rig.k = k
+            z.append(rig.sample(k)[1]["displacement"][2])
+        else:
+            pytest.fail("no trip within 400 samples")
+        # tripped in the sample that crossed the limit (checked every hydraulic substep)
+        assert z[-1] > DISP_LIMIT and max(z[:-1]) <= DISP_LIMIT
+        _trip_and_sink(rig, "displacement limit", "post_L3")
+        # recovery: clear -> off (WARN, still refused), start -> starting -> running
+        r = rig.call(Trigger, "clear_trip")
+        assert r.success, r.message
+        _, status, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "off")
+        assert status.level == WARN
+        before = rig.counts()
+        rig.valve.publish(msg_from_valve_u(np.zeros(12)))
+        rig.rejected_more("hydraulics_off", before)
+        r = rig.call(SetBool, "hydraulics", SetBool.Request(data=True))
+        assert r.success, r.message
+        _, status, _ = rig.diag_where(lambda v, h, hv: hv["state"] == "starting")
+        assert status.level == WARN
+        rig.command(rig.valve, msg_from_valve_u(np.zeros(12)))  # accepted while starting
+        assert rig.call(Trigger, "reset").success
+
     def test_estop_by_service_trips_and_reset_recovers(self, rig):
         rig.reset()
         for _ in range(3):
@@ -312,30 +346,37 @@ class TestDisplacementLevel:
         rig.cmd.publish(msg_from_post_z(np.zeros(12)))
         rig.rejected_more("hydraulics_off", before)
         # the session's stop: the command fades to mid-stroke over the first half of the
-        # ramp, then the supply ramps down over the second (time constant 0.2 s behind it)
+        # ramp, the supply ramps down over the second (time constant 0.2 s behind it), and
+        # the state is off once the supply is within 2 % of return
         n_ramp = int(np.ceil(RAMP_S * RATE))
         _, h_mid = rig.step(3 * n_ramp // 4)
         _, _, hv = rig.diag_where(lambda v, h, hv: float(v["sim_time_s"]) >= (rig.k - 0.5) * PERIOD)
         assert hv["state"] == "stopping" and float(hv["supply_pressure_pa"]) < 0.9 * SUPPLY  # ramping down
-        _, h_end = rig.step(n_ramp + 100 - 3 * n_ramp // 4)
-        _, status, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "off"
-                                       and float(v["sim_time_s"]) >= (rig.k - 0.5) * PERIOD)
-        # off: supply down to near the return pressure (0.5 s after the ramp: a few % left)
-        assert status.level == WARN and float(hv["supply_pressure_pa"]) < 0.1 * SUPPLY
-        # and the posts settle under the vehicle (dump path, ~0.07 m/s): > 10 mm in 0.5 s
+        for _ in range(50):  # up to 1000 more samples (5 s), in steps of 20
+            _, h_end = rig.step(20)
+            _, status, hv = rig.diag_where(lambda v, h, hv: float(v["sim_time_s"]) >= (rig.k - 0.5) * PERIOD)
+            if hv["state"] != "stopping":
+                break
+        assert hv["state"] == "off" and status.level == WARN, hv
+        assert rig.k * PERIOD < 2.0 * RAMP_S  # the decay after the ramp is ~0.5 s, not seconds
+        ret = HYD["station"]["return_pressure_Pa"]
+        assert float(hv["supply_pressure_pa"]) < ret + 0.03 * (SUPPLY - ret)
+        # the posts came down as the pressure went (and keep settling once off): > 10 mm
+        _, h_end = rig.step(100)
         assert np.all(h_end["displacement"] < h_mid["displacement"] - 10e-3)
         r = rig.call(SetBool, "hydraulics", SetBool.Request(data=True))
         assert r.success, r.message
         rig.diag_where(lambda v, h, hv: hv["state"] == "starting")
         _, h_start = rig.step(2)
-        # bumpless: the setpoint starts where the posts are (the node's command follows them
-        # while off, the session fades from them); 0.5 mm = two samples of sinking
+        # bumpless: the setpoint starts where the posts are (the session fades from them);
+        # 0.5 mm = two samples of settling at < 0.07 m/s
         np.testing.assert_allclose(h_start["setpoint"], h_end["displacement"], atol=5e-4)
         _, h_run = rig.step(n_ramp + 20)
         _, status, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "running")
         assert status.level == OK and float(hv["supply_pressure_pa"]) == pytest.approx(SUPPLY, rel=0.01)
-        # running, the posts held where they were when started (no command since): 2 mm
-        np.testing.assert_allclose(h_run["displacement"], h_end["displacement"], atol=2e-3)
+        # running, the posts are where the node's command followed them while off (clipped to
+        # the stroke: posts resting on their lower cushions come up to -0.150 m): 2 mm
+        np.testing.assert_allclose(h_run["displacement"], np.clip(h_end["displacement"], -0.15, 0.15), atol=2e-3)
         assert rig.call(SetBool, "pause", SetBool.Request(data=False)).success
         rig.command(rig.cmd, msg_from_post_z(np.zeros(12)))  # commands accepted again
 
@@ -358,60 +399,20 @@ class TestDisplacementLevel:
 # ------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def limits_scene(tmp_path_factory):
-    """rig_hydraulic with the tighter LIMITS (a file the node loads by path): the whole
+    """rig_hydraulic with the tighter error limit (a file the node loads by path): the whole
     `hydraulics:` section of the expanded rig scene is replaced, so it lists the actuators."""
     scene = yaml.safe_load((REPO / "config" / "scenes" / f"{SCENE}.yaml").read_text())
     scene["name"] = f"{SCENE}_limits_test"
-    scene["hydraulics"] = {"interlocks": dict(LIMITS), "actuators": [{"body": p} for p in POSTS]}
+    scene["hydraulics"] = {"interlocks": {"error_limit_m": ERROR_LIMIT},
+                           "actuators": [{"body": p} for p in POSTS]}
     path = tmp_path_factory.mktemp("limits_scene") / "rig_hydraulic_limits.yaml"
     path.write_text(yaml.safe_dump(scene))
     return path
 
 
-class TestLimitTrips:
-    @pytest.fixture(scope="class")
-    def valve_rig(self, tmp_path_factory, limits_scene):
-        rig = HydRig(tmp_path_factory.mktemp("hyd_limits_valve"),
-                     {"scene": str(limits_scene), "command_level": "valve"}, "hyd_limits_valve_client")
-        yield rig
-        assert rig.close() == 0, rig.proc.log()
-
-    def test_displacement_limit_trips_when_a_valve_drives_a_post_up(self, valve_rig):
-        valve_rig.reset()
-        u = np.zeros(12)
-        u[2] = 0.5  # post_L3 up at ~0.5 m/s: beyond the 0.12 m limit in ~0.25 s
-        z = []
-        for k in range(1, 400):
-            valve_rig.valve.publish(msg_from_valve_u(u))
-            if valve_rig.no_sample(k, 2.0):   # rejected: tripped at sample k - 1
-                break
-            valve_rig.k = k
-            z.append(valve_rig.sample(k)[1]["displacement"][2])
-        else:
-            pytest.fail("no trip within 400 samples")
-        # tripped in the sample that crossed the limit (checked every hydraulic substep)
-        assert z[-1] > LIMITS["displacement_limit_m"] and max(z[:-1]) <= LIMITS["displacement_limit_m"]
-        _trip_and_sink(valve_rig, "displacement limit", "post_L3")
-        # recovery: clear -> off (WARN, still refused), start -> starting -> running
-        r = valve_rig.call(Trigger, "clear_trip")
-        assert r.success, r.message
-        _, status, hv = valve_rig.diag_where(lambda v, h, hv: hv["state"] == "off")
-        assert status.level == WARN
-        before = valve_rig.counts()
-        valve_rig.valve.publish(msg_from_valve_u(np.zeros(12)))
-        valve_rig.rejected_more("hydraulics_off", before)
-        r = valve_rig.call(SetBool, "hydraulics", SetBool.Request(data=True))
-        assert r.success, r.message
-        _, status, _ = valve_rig.diag_where(lambda v, h, hv: hv["state"] == "starting")
-        assert status.level == WARN
-        valve_rig.command(valve_rig.valve, msg_from_valve_u(np.zeros(12)))  # accepted while starting
-        assert valve_rig.call(Trigger, "reset").success
-
-
 def test_following_error_limit_trips(tmp_path, limits_scene):
     """A 0.1 m step, shaped to 1 m/s and 30 m/s^2, runs up to ~20 mm ahead of the loaded
-    post (measured offline): beyond the 5 mm limit of this scene. (Its own node, started
-    after TestLimitTrips' has stopped: one rig_node per test domain.)"""
+    post (measured offline): beyond the 5 mm limit of this scene."""
     rig = HydRig(tmp_path, {"scene": str(limits_scene), "command_level": "displacement"}, "hyd_ferr_client")
     try:
         rig.reset()
@@ -427,7 +428,7 @@ def test_following_error_limit_trips(tmp_path, limits_scene):
             pytest.fail("no following-error trip within 200 samples")
         assert k > 1, rig.log_tail()
         err = h["setpoint"] - h["displacement"]
-        assert abs(err[4]) > LIMITS["error_limit_m"] and np.all(np.abs(np.delete(err, 4)) < LIMITS["error_limit_m"])
+        assert abs(err[4]) > ERROR_LIMIT and np.all(np.abs(np.delete(err, 4)) < ERROR_LIMIT)
         _trip_and_sink(rig, "following-error limit", "post_L5")
     finally:
         assert rig.close() == 0, rig.proc.log()
@@ -456,11 +457,12 @@ def test_a_latched_estop_is_seen_by_a_node_started_after_it(tmp_path):
 
 
 def test_supply_pressure_loss_trips(tmp_path):
-    """A station whose supply follows its command slowly (time constant 2 s, ramp 0.2 s): after
-    1.5 s off the supply has decayed to ~9 MPa and the short start ramp ends with it still
-    below 70 % of nominal, so the loss interlock trips as the state becomes running (measured
-    offline: ~10 MPa at the end of the ramp). The node's bumpless command keeps the
-    following error small meanwhile, so the pressure interlock is the one that trips."""
+    """A station whose supply follows its command slowly (time constant 2 s, ramp 0.2 s):
+    tripped (e-stop), cleared and left off for 1.5 s, the supply decays to ~10 MPa; the short
+    start ramp ends with it still below 70 % of nominal, so the loss interlock trips as the
+    state becomes running. The node's bumpless command keeps the following error small
+    meanwhile and the posts stay inside the displacement limit, so the pressure interlock is
+    the one that trips."""
     scene = yaml.safe_load((REPO / "config" / "scenes" / f"{SCENE}.yaml").read_text())
     scene["name"] = f"{SCENE}_slow_supply_test"
     scene["hydraulics"] = {"station": {"ramp_s": 0.2, "supply_time_constant_s": 2.0},
@@ -472,12 +474,16 @@ def test_supply_pressure_loss_trips(tmp_path):
         rig.reset()
         rig.command(rig.cmd, msg_from_post_z(np.zeros(12)))
         assert rig.call(SetBool, "pause", SetBool.Request(data=True)).success
-        assert rig.call(SetBool, "hydraulics", SetBool.Request(data=False)).success
-        rig.step(int(0.2 * RATE) + int(1.5 * RATE))
+        assert rig.call(Trigger, "estop").success
+        rig.step(5)
+        r = rig.call(Trigger, "clear_trip")
+        assert r.success, r.message
+        rig.step(int(1.5 * RATE))
         _, _, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "off")
         frac = HYD["station"]["pressure_loss_fraction"]
         assert float(hv["supply_pressure_pa"]) < 0.6 * SUPPLY
-        assert rig.call(SetBool, "hydraulics", SetBool.Request(data=True)).success
+        r = rig.call(SetBool, "hydraulics", SetBool.Request(data=True))
+        assert r.success, r.message
         rig.step(int(0.2 * RATE) + 3)
         _, status, hv = rig.diag_where(lambda v, h, hv: hv["state"] == "tripped")
         assert float(hv["supply_pressure_pa"]) < frac * SUPPLY and hv["post"] == "none"
