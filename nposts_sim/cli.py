@@ -48,6 +48,9 @@ def _print_run(s, out):
     pp = s.get("arm_peak_to_peak_deg", {})
     if pp:
         print("  arm peak-to-peak (deg): " + " ".join(f"{k[5:]}={v:.2f}" for k, v in pp.items()))
+    if "post_tracking_rms_all_mm" in s:
+        print(f"  servo-hydraulic post tracking error: RMS {s['post_tracking_rms_all_mm']:.3f} mm, "
+              f"peak {s['post_tracking_peak_all_mm']:.2f} mm (all posts)")
     print(f"  outputs in {out}: bag/ arms.csv arms.png summary.json")
 
 

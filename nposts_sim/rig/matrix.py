@@ -50,14 +50,18 @@ def run_matrix(scene, runs, out, workers=2, storage="mcap", plot=True):
 def _write_table(out, rows):
     (out / "matrix.json").write_text(json.dumps(rows, indent=2))
     posts = ["post_" + p for p in ("L1", "L2", "L3", "L4", "L5", "L6", "R1", "R2", "R3", "R4", "R5", "R6")]
+    hyd = any("post_tracking_rms_all_mm" in r for r in rows)
     lines = ["| run | stable | wall s | RTF | arm p-p (deg) L1..R6 | max excursion (deg) | "
-             "stop-contact samples | lift-offs |", "|---|---|---|---|---|---|---|---|"]
+             "stop-contact samples | lift-offs |" + (" post tracking RMS / peak (mm) |" if hyd else ""),
+             "|---|---|---|---|---|---|---|---|" + ("---|" if hyd else "")]
     for r in rows:
         if not r.get("stable"):
-            lines.append(f"| {r['run']} | **no** | | | {r.get('fault', '')} | | | |")
+            lines.append(f"| {r['run']} | **no** | | | {r.get('fault', '')} | | | |" + (" |" if hyd else ""))
             continue
         pp = " ".join(f"{r['arm_peak_to_peak_deg'][p]:.2f}" for p in posts)
         ex = max(r["arm_max_excursion_deg"].values())
         lines.append(f"| {r['run']} | yes | {r['wall_time_s']:.1f} | {r['rtf']:.2f} | {pp} | "
-                     f"{ex:.2f} | {sum(r['stop_contact_samples'])} | {sum(r['lift_offs'])} |")
+                     f"{ex:.2f} | {sum(r['stop_contact_samples'])} | {sum(r['lift_offs'])} |"
+                     + (f" {r['post_tracking_rms_all_mm']:.3f} / {r['post_tracking_peak_all_mm']:.2f} |"
+                        if hyd else ""))
     (out / "matrix.md").write_text("\n".join(lines) + "\n")

@@ -77,9 +77,24 @@ def summarize(session, spec, res, series, stable=True, fault=None):
         s["arm_peak_to_peak_deg"] = dict(zip(session.post_names, (th.max(0) - th.min(0)).round(4).tolist()))
         s["arm_max_excursion_deg"] = dict(zip(session.post_names, np.max(np.abs(th - rest), 0).round(4).tolist()))
         s["rest_angle_deg"] = dict(zip(session.post_names, rest.round(4).tolist()))
+    if session.hydraulic and len(res.t):
+        s.update(post_tracking(spec, res.t, series["post_z"], session.post_names))
     if fault:
         s["fault"] = fault
     return s
+
+
+def post_tracking(spec, t, post_z, names):
+    """Servo-hydraulic posts: actual post displacement against the commanded motion, per post
+    (RMS and largest |error|, mm) and over all posts."""
+    cmd = post_motion(spec, t, rig_config().pan_x)[0]
+    err = 1e3 * (np.asarray(post_z) - cmd)
+    rms = np.sqrt(np.mean(err ** 2, axis=0))
+    peak = np.max(np.abs(err), axis=0)
+    return {"post_tracking_rms_mm": dict(zip(names, rms.round(4).tolist())),
+            "post_tracking_peak_mm": dict(zip(names, peak.round(4).tolist())),
+            "post_tracking_rms_all_mm": float(np.sqrt(np.mean(err ** 2))),
+            "post_tracking_peak_all_mm": float(np.max(np.abs(err)))}
 
 
 def left_the_rig(sess):

@@ -262,3 +262,35 @@ def test_hydraulic_posts_lower_the_stable_step_through_the_finite_post_mass(rig)
     assert "contact" in b_h.dt_element
     info = b_h.extra["hydraulics_info"]
     assert info["substeps"] >= 2 and info["substep_s"] <= info["substep_max_s"]
+
+
+def test_run_summary_reports_post_tracking_and_it_grows_with_frequency(tmp_path):
+    """`nposts run` / the matrix on hydraulic posts report the posts' tracking error against
+    the commanded motion. Physics: far below the loop bandwidth (21-52 Hz, docs/hydraulics.md)
+    the error of the servo loop (integral action + velocity feed-forward) grows like the
+    frequency squared (measured 0.11 -> 0.63 mm RMS for 0.6 -> 1.5 Hz, ratio 5.6 against
+    2.5^2 = 6.3), so at least in proportion to the frequency (ratio > 2.5) is asserted; the RMS
+    stays below 2 % of the 49.5 mm RMS motion and the peak below 3 % of the 70 mm amplitude
+    (measured 1.3 % and 2.1 %). Ideal posts report no tracking."""
+    from nposts_sim.rig.excitations import run_by_name
+    from nposts_sim.rig.runner import post_tracking, run_excitation
+    sess = RigSession("rig_bolted_hydraulic")
+    out = {}
+    for name in ("shake_70mm_0.6hz", "shake_70mm_1.5hz"):
+        spec = run_by_name(name)._replace(duration_s=6.0, env_ramp_s=1.5)
+        s = run_excitation(None, spec, tmp_path / name, plot=False, bag=False, session=sess)
+        assert set(s["post_tracking_rms_mm"]) == set(sess.post_names)
+        out[name] = s["post_tracking_rms_all_mm"]
+        assert 0.0 < s["post_tracking_rms_all_mm"] < 0.02 * 70.0 / np.sqrt(2.0)
+        assert s["post_tracking_rms_all_mm"] <= s["post_tracking_peak_all_mm"] < 0.03 * 70.0
+    assert out["shake_70mm_1.5hz"] > (1.5 / 0.6) * out["shake_70mm_0.6hz"]
+    # the error is actual minus commanded, per post: a known offset comes back exactly
+    spec = run_by_name("shake_70mm_1.0hz")
+    t = np.linspace(0.0, 2.0, 11)
+    from nposts_sim.rig.excitations import post_motion
+    z = post_motion(spec, t)[0] + 0.001 * np.arange(12)[None, :]
+    tr = post_tracking(spec, t, z, sess.post_names)
+    assert np.allclose(list(tr["post_tracking_rms_mm"].values()), np.arange(12), atol=1e-9)
+    ideal = run_excitation(None, run_by_name("shake_70mm_1.0hz")._replace(duration_s=1.0, env_ramp_s=0.5),
+                           tmp_path / "ideal", plot=False, bag=False, session=RigSession("rig_bolted"))
+    assert "post_tracking_rms_mm" not in ideal
