@@ -19,6 +19,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayou
 
 from .diagnostics import ERROR, OK, WARN
 from .errors import AdapterError
+from .post_commands import msg_from_vector, vector_from_msg
 
 __all__ = ["QUANTITIES", "QUANTITY_UNITS", "HYDRAULIC_STATES", "valve_u_from_msg", "msg_from_valve_u",
            "hydraulic_states_msg", "hydraulic_states_from_msg", "hydraulics_level", "estop_requested"]
@@ -35,16 +36,10 @@ HYDRAULIC_STATES = ("off", "starting", "running", "stopping", "tripped")
 def valve_u_from_msg(msg: Float64MultiArray, n_posts: int = 12) -> np.ndarray:
     """(n_posts,) normalised valve commands (range not checked: the node's envelope policy
     clamps or rejects values beyond +-1); raises AdapterError(wrong_length | non_finite)."""
-    u = np.asarray(msg.data, dtype=float)
-    if u.shape != (n_posts,):
-        raise AdapterError("wrong_length", f"expected {n_posts} valve commands, got {u.size}")
-    if not np.all(np.isfinite(u)):
-        raise AdapterError("non_finite", f"NaN/Inf in valve command at index {int(np.flatnonzero(~np.isfinite(u))[0])}")
-    return u
+    return vector_from_msg(msg, n_posts, "valve commands")
 
 
-def msg_from_valve_u(u) -> Float64MultiArray:
-    return Float64MultiArray(data=[float(v) for v in np.asarray(u, dtype=float).ravel()])
+msg_from_valve_u = msg_from_vector
 
 
 def hydraulic_states_msg(t: float, post_names, hyd) -> Float64MultiArray:

@@ -8,18 +8,26 @@ from std_msgs.msg import Float64MultiArray
 
 from .errors import AdapterError
 
-__all__ = ["post_z_from_msg", "msg_from_post_z"]
+__all__ = ["post_z_from_msg", "msg_from_post_z", "vector_from_msg", "msg_from_vector"]
+
+
+def vector_from_msg(msg: Float64MultiArray, n: int, what: str = "values") -> np.ndarray:
+    """(n,) finite floats from `data`; raises AdapterError(wrong_length | non_finite)."""
+    v = np.asarray(msg.data, dtype=float)
+    if v.shape != (n,):
+        raise AdapterError("wrong_length", f"expected {n} {what}, got {v.size}")
+    if not np.all(np.isfinite(v)):
+        raise AdapterError("non_finite", f"NaN/Inf in {what} at index {int(np.flatnonzero(~np.isfinite(v))[0])}")
+    return v
+
+
+def msg_from_vector(v) -> Float64MultiArray:
+    return Float64MultiArray(data=[float(x) for x in np.asarray(v, dtype=float).ravel()])
 
 
 def post_z_from_msg(msg: Float64MultiArray, n_posts: int = 12) -> np.ndarray:
     """(n_posts,) displacements in m; raises AdapterError(wrong_length | non_finite)."""
-    z = np.asarray(msg.data, dtype=float)
-    if z.shape != (n_posts,):
-        raise AdapterError("wrong_length", f"expected {n_posts} values, got {z.size}")
-    if not np.all(np.isfinite(z)):
-        raise AdapterError("non_finite", f"NaN/Inf in command at index {int(np.flatnonzero(~np.isfinite(z))[0])}")
-    return z
+    return vector_from_msg(msg, n_posts, "values")
 
 
-def msg_from_post_z(z) -> Float64MultiArray:
-    return Float64MultiArray(data=[float(v) for v in np.asarray(z, dtype=float).ravel()])
+msg_from_post_z = msg_from_vector
