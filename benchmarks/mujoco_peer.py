@@ -253,10 +253,11 @@ def calibrate_contact(dt, target=0.010, P0=0.012, zeta0=0.07, iters=5):
 
 # ---------------------------------------------------------------------- ours
 def our_sessions():
+    """Our converged reference (the study's: dt at 1/4 of the stable limit, 288 x 6 contact
+    points) and our default, so that the peer lands on the study's plot by the same measure."""
     from nposts_sim.rig.session import RigSession
-    from nposts_sim.scene import load_scene
-    spec = load_scene({"name": "ref", "rig": {"variant": "contact"}, "solver": {"safety": 0.2}})
-    ref = RigSession(spec, force_dt=True)
+    from nposts_sim.study_cli import reference_scene
+    ref = RigSession(reference_scene(), force_dt=True)
     dflt = RigSession("rig_default")
     return ref, dflt
 
@@ -291,6 +292,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     a = ap.parse_args()
     from nposts_sim.rig.excitations import run_by_name
+    from nposts_sim.study_cli import study_duration, study_run
     dts = (1e-3, 5e-4) if a.quick else (1e-3, 5e-4, 2.5e-4)
     repeats = 1 if a.quick else a.repeats
     integ = "implicitfast" if hasattr(mujoco.mjtIntegrator, "mjINT_IMPLICITFAST") else "Euler"
@@ -331,7 +333,8 @@ def main():
 
     rows = []
     for name in RUNS:
-        spec = _cut(run_by_name(name), 6.0) if a.quick else run_by_name(name)
+        # the study's inputs (harmonic runs cut to the study's length) so both share one plot
+        spec = _cut(run_by_name(name), 6.0) if a.quick else study_run(name, study_duration())
         dur = spec.duration_s
         # reference (ours, converged) and our default; warm-up run first (JIT), then timed
         t0 = time.perf_counter()

@@ -54,16 +54,34 @@ def _scene(rig_opts, solver_opts, drop):
     return spec
 
 
-def _run_setting(spec_scene, runs, repeats, duration):
+def reference_scene(quick=False):
+    """The converged reference every setting (and the MuJoCo peer) is scored against."""
+    ref_opts = {"contact_arc_deg": 360.0}
+    if not quick:
+        ref_opts.update(contact_points_around=288, contact_points_across=6)
+    return _scene(ref_opts, {"safety": 0.2}, ())
+
+
+def study_duration(quick=False):
+    """Harmonic runs are cut to this length (s) in the study; ramps run whole."""
+    return 6.0 if quick else 9.0
+
+
+def study_run(name, duration):
     from nposts_sim.rig.excitations import run_by_name
+    spec = run_by_name(name)
+    if duration and spec.is_harmonic:
+        spec = spec._replace(duration_s=duration)
+    return spec
+
+
+def _run_setting(spec_scene, runs, repeats, duration):
     from nposts_sim.rig.runner import simulate
     from nposts_sim.rig.session import RigSession
     sess = RigSession(spec_scene, force_dt=True)
     out = {}
     for name in runs:
-        spec = run_by_name(name)
-        if duration and spec.is_harmonic:
-            spec = spec._replace(duration_s=duration)
+        spec = study_run(name, duration)
         walls = []
         res = None
         for _ in range(repeats):
@@ -103,13 +121,10 @@ def study(out, quick=False):
     out.mkdir(parents=True, exist_ok=True)
     runs = QUICK_RUNS if quick else RUNS
     knobs = QUICK_KNOBS if quick else KNOBS
-    duration = 6.0 if quick else 9.0
+    duration = study_duration(quick)
     repeats = 1 if quick else 3
     print(f"reference: dt = 1/4 of the stable limit, {'144x4' if quick else '288x6'} contact points")
-    ref_opts = {"contact_arc_deg": 360.0}
-    if not quick:
-        ref_opts.update(contact_points_around=288, contact_points_across=6)
-    ref, _ = _run_setting(_scene(ref_opts, {"safety": 0.2}, ()), runs, 1, duration)
+    ref, _ = _run_setting(reference_scene(quick), runs, 1, duration)
     table = []
     for knob, settings in knobs.items():
         for label, rig_opts, solver_opts, drop in settings:
