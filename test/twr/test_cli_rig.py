@@ -66,3 +66,24 @@ def test_post_targets_on_ideal_posts_converge_in_one_iteration(tmp_path):
     assert d["status"] == "converged" and len(d["iterations"]) == 1
     assert d["iterations"][0]["max_rel_rms_error"] < 0.01
     assert min(d["identification"]["coherence_in_band"]["min"].values()) > 0.999
+
+
+def test_post_targets_through_servo_hydraulic_posts_converge_by_iterating(tmp_path):
+    # Servo-hydraulic posts (rig_bolted_hydraulic): the posts lag their setpoints (loop
+    # bandwidth 21-52 Hz, docs/hydraulics.md) and sag under the load, so H is not the identity
+    # and the first inverse-FRF drive leaves an error the iteration then removes. Target: the
+    # measured post motion of the 1.5 Hz bag (the largest frequency shipped: the largest lag),
+    # tolerance 0.5 % of its RMS, at most 5 iterations. Measured on rig_hydraulic: 2.6, 0.89,
+    # 0.43, 0.23 % (docs/drive-iteration.md): each iteration about halves the error (alpha 0.7
+    # on a well-identified plant), so the first iteration must be above 0.5 % and the error
+    # must fall monotonically to below it.
+    out = tmp_path / "posts_hyd"
+    p = nposts("iterate", "--target", REPO / "bags" / "shake_70mm_1.5hz", "--scene",
+               "rig_bolted_hydraulic", "--channels", "posts", "--t0", "4", "--t1", "8",
+               "--tol", "0.005", "--max-iter", "5", "--out", out)
+    assert p.returncode == 0, p.stdout + p.stderr
+    d = json.loads((out / "iterations.json").read_text())
+    assert d["status"] == "converged" and d["meta"]["scene"] == "rig_bolted_hydraulic"
+    errs = [it["max_rel_rms_error"] for it in d["iterations"]]
+    assert errs[0] > 0.005 > errs[-1] and len(errs) >= 2
+    assert all(b < a for a, b in zip(errs, errs[1:]))
