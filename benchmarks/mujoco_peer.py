@@ -306,6 +306,8 @@ def main():
           + f"  [{time.perf_counter() - t0:.1f} s]")
 
     ref_sess, def_sess = our_sessions()
+    from nposts_sim.rig.session import RigSession
+    fast_sess = RigSession("rig_fast")
     print(f"ours: reference dt {ref_sess.dt:.3g} s, default dt {def_sess.dt:.3g} s")
     results = {"mujoco_version": mujoco.__version__, "integrator": integ, "quick": a.quick,
                "repeats": repeats,
@@ -340,19 +342,19 @@ def main():
         t0 = time.perf_counter()
         t_ref, th_ref = _ours_cut(ref_sess, spec, dur)
         ref_wall = time.perf_counter() - t0
-        _ours_cut(def_sess, spec, dur)                   # warm-up (JIT excluded)
-        walls = []
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            t_def, th_def = _ours_cut(def_sess, spec, dur)
-            walls.append(time.perf_counter() - t0)
-        w = statistics.median(walls)
         entry = {"duration_s": dur, "reference": {"dt_s": ref_sess.dt, "wall_s": ref_wall, "rtf": dur / ref_wall},
                  "variants": {}}
-        sc = score(spec, t_ref, th_ref, th_def, dur)
-        entry["variants"]["ours_default"] = dict(sc, dt_s=def_sess.dt, wall_s=w, rtf=dur / w,
-                                                 walls_s=walls)
-        rows.append((name, f"ours default ({def_sess.dt * 1e3:.3g} ms)", sc, w, dur / w))
+        for key, sess in (("ours_default", def_sess), ("ours_rig_fast", fast_sess)):
+            _ours_cut(sess, spec, dur)                   # warm-up (JIT excluded)
+            walls = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                _, th_our = _ours_cut(sess, spec, dur)
+                walls.append(time.perf_counter() - t0)
+            w = statistics.median(walls)
+            sc = score(spec, t_ref, th_ref, th_our, dur)
+            entry["variants"][key] = dict(sc, dt_s=sess.dt, wall_s=w, rtf=dur / w, walls_s=walls)
+            rows.append((name, f"{key.replace('_', ' ', 1)} ({sess.dt * 1e3:.3g} ms)", sc, w, dur / w))
         for dt, p in peers.items():
             walls = []
             for _ in range(repeats):
@@ -377,6 +379,12 @@ def main():
     for name, label, sc, w, rtf in rows:
         print(f"{name:<18} {label:<24} {sc['rms_error_deg']:8.3f} {sc['peak_error_deg']:9.3f} "
               f"{sc['magnitude_difference_pct']:7.2f} {sc['rms_pct_of_ref_p2p']:9.2f} {w:8.2f} {rtf:7.2f}")
+    keys = list(next(iter(results["runs"].values()))["variants"])
+    print("over the runs (mean RMS error, median RTF):")
+    for key in keys:
+        vs = [e["variants"][key] for e in results["runs"].values()]
+        print(f"  {key:<16} {np.mean([v['rms_error_deg'] for v in vs]):.3f} deg  "
+              f"RTF {statistics.median([v['rtf'] for v in vs]):.2f}")
     OUT.mkdir(exist_ok=True)
     tag = "_quick" if a.quick else ""
     (OUT / f"mujoco_peer{tag}.json").write_text(json.dumps(results, indent=2, default=float))
@@ -411,13 +419,14 @@ def plot(results, path):
                 continue
             col = "C0" if key.startswith("mujoco") else "C3"
             ax.loglog(v["rtf"], v["rms_error_deg"], marks.get(name, "o"), color=col, ms=8)
-            ax.annotate(key.replace("mujoco_", "MJ ").replace("ours_default", "ours"),
+            ax.annotate(key.replace("mujoco_", "MJ ").replace("ours_default", "ours")
+                        .replace("ours_rig_fast", "ours rig_fast"),
                         (v["rtf"], v["rms_error_deg"]), fontsize=7, xytext=(4, 2),
                         textcoords="offset points")
     for name, mk in marks.items():
         ax.plot([], [], mk, color="gray", label=name)
     ax.plot([], [], "s", color="C0", label="MuJoCo")
-    ax.plot([], [], "s", color="C3", label="ours (default)")
+    ax.plot([], [], "s", color="C3", label="ours (default, rig_fast)")
     ax.set_xlabel("real-time factor (sim time / wall time)")
     ax.set_ylabel("RMS arm-angle error vs our converged reference (deg)")
     ax.set_title("MuJoCo peer vs nposts_sim: error vs speed")

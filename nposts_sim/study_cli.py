@@ -188,10 +188,16 @@ def _pareto(path, table):
         for x, y, n in zip(xs, ys, names):
             ax.annotate(n.replace("mujoco_", ""), (x, y), fontsize=7, xytext=(3, -9),
                         textcoords="offset points")
+        for key, mark, label in (("ours_default", "k*", "default (same run as the peer)"),
+                                 ("ours_rig_fast", "r*", "rig_fast (same run as the peer)")):
+            if all(key in r["variants"] for r in runs.values()):
+                x = np.median([r["variants"][key]["rtf"] for r in runs.values()])
+                y = np.mean([r["variants"][key]["rms_error_deg"] for r in runs.values()])
+                ax.loglog([x], [y], mark, ms=14, label=label)
     ax.set_xlabel("real-time factor (higher is faster)")
     ax.set_ylabel("RMS road-arm angle error vs reference (deg)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower left")
     ax.set_title("accuracy against cost, default rig scene")
     fig.savefig(path, dpi=120)
 
