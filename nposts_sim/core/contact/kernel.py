@@ -116,7 +116,9 @@ CNT_CAND = 4     # pair passes served from the candidate list (no search)
 CNT_OVERFLOW = 5  # full searches whose candidates did not fit the pair's buffer
 N_COUNTERS = 6
 SKIN = 0.005     # m, default ContactModel.skin
-CAND_CAP = 512   # default candidate capacity per pair
+CAND_CAP = 512   # smallest candidate capacity per pair
+CAND_PER_POINT = 4   # capacity per master point: a point near a dishpan is a candidate of a few
+                     # polygons (plate, stop facets, rail); 4 keeps 98 304-point wheels out of overflow
 
 
 class ContactState(NamedTuple):
@@ -221,16 +223,19 @@ def _depth(child, root):
     return best
 
 
-def init_contact_state(cm, cand_cap=CAND_CAP):
+def init_contact_state(cm, cand_cap=None):
     """Preallocated ContactState for cm (no contacts, anchors reset, no valid candidate lists).
     Stack: a DFS pushing 2 per split holds <= 1 + (levels of both trees); doubled for margin.
     cand_cap: candidate (point, polygon) capacity per pair (a pair whose candidates do not fit
-    runs the full search every pass until they fit again, counted in counters[CNT_OVERFLOW])."""
+    runs the full search every pass until they fit again, counted in counters[CNT_OVERFLOW]);
+    None: max(CAND_CAP, CAND_PER_POINT x the largest master's points)."""
     dm = [_depth(cm.sph_child, r) for r in cm.m_sph_root]
     ds = [_depth(cm.box_child, r) for r in cm.s_box_root]
     nstack = 2 * max([dm[a] + ds[b] for a, b in zip(cm.pr_master, cm.pr_slave)], default=1) + 8
     npp = int(cm.pr_pp0[-1]); npr = len(cm.pr_master)
     maxm = int(np.diff(cm.m_pt0).max()) if len(cm.m_body) else 1
+    if cand_cap is None:
+        cand_cap = max(CAND_CAP, CAND_PER_POINT * maxm)
     if int(cand_cap) < 1:
         raise ValueError("cand_cap must be >= 1")
     return _state(npp, npr, maxm, nstack, int(cand_cap))
@@ -246,7 +251,7 @@ def _state(npp, npr, maxm, nstack, cap):
                         np.zeros((npp, 3)))
 
 
-def make_contact(masters, slaves, pairs, use_tree=True, cand_cap=CAND_CAP):
+def make_contact(masters, slaves, pairs, use_tree=True, cand_cap=None):
     """(ContactModel, ContactState) ready for contact_pass (pair key `skin` optional, see
     build_contact_model; cand_cap see init_contact_state)."""
     cm = build_contact_model(masters, slaves, pairs, use_tree)

@@ -163,3 +163,18 @@ def test_skin_key_and_empty_types():
     cm0, cs0 = empty_contact()
     assert cm0.skin.dtype == cm.skin.dtype and cm0.skin.ndim == 1
     assert cs0.cand.shape == (0, 2) and cs0.n_cand.shape == (0,) and cs0.cand_xf.shape == (0, 12)
+
+
+@pytest.mark.parametrize("n_circ, n_width", [(96, 6), (768, 48)])
+def test_default_candidate_capacity_follows_the_wheel_resolution(n_circ, n_width):
+    """With the default capacity (CAND_PER_POINT per master point) a wheel sunk 10 mm into a
+    pan with stops keeps its candidate lists at 576 and at 36 864 points (a fixed 512 would
+    overflow there and run the full search every pass, the cliff bench_scaling showed): one
+    full search, then candidate passes only, no overflow."""
+    z0 = np.zeros((2, 3))
+    cm, cs = wheel_on_pan("stops", n_circ=n_circ, n_width=n_width, cand_cap=None)
+    for _ in range(5):
+        contact_pass(cm, cs, *_pose(0.0, 0.34, 0.1), z0, z0, np.zeros((2, 3)), np.zeros((2, 3)),
+                     1e-4, True)
+    assert cs.pair_contacts[0] > 0
+    assert cs.counters[CNT_OVERFLOW] == 0 and cs.counters[CNT_FULL] == 1 and cs.counters[CNT_CAND] == 4
