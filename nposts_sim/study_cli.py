@@ -33,11 +33,15 @@ KNOBS = {
                        ("brute force", {"contact_search": "brute_force"}, {}, ())],
     "torsion-bar damping form": [("implicit", {"damping_mode": "implicit"}, {}, ()),
                                  ("explicit", {"damping_mode": "explicit"}, {}, ())],
+    # selective mass scaling: arm and wheel inertias perpendicular to their revolute axis
+    "inertia scaling (arms, wheels; x perpendicular moments)": [
+        (f"x{n}", {"inertia_scaling": n}, {}, ()) for n in (1, 4, 16)],
     "effects": [("all", {}, {}, ()), ("no friction", {}, {}, ("friction", "contact_friction")),
                 ("no stops", {}, {}, ("stops",)), ("bolted wheels", {"variant": "bolted"}, {}, ())],
 }
 QUICK_KNOBS = {k: KNOBS[k] for k in ("time step (fraction of the stable limit)",
                                      "contact points per wheel", "contact points on", "torsion-bar damping form",
+                                     "inertia scaling (arms, wheels; x perpendicular moments)",
                                      "effects")}
 
 
@@ -103,7 +107,9 @@ def study(out, quick=False):
     out.mkdir(parents=True, exist_ok=True)
     runs = QUICK_RUNS if quick else RUNS
     knobs = QUICK_KNOBS if quick else KNOBS
-    duration = 6.0 if quick else 9.0
+    # harmonic runs ramp their amplitude over 3 s at each end (config/matrix.yaml): 8 s leave
+    # the metrics a 2 s steady window (6 s left none: the quick study failed in scoring)
+    duration = 8.0 if quick else 9.0
     repeats = 1 if quick else 3
     print(f"reference: dt = 1/4 of the stable limit, {'144x4' if quick else '288x6'} contact points")
     ref_opts = {"contact_arc_deg": 360.0}

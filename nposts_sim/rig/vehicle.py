@@ -43,6 +43,9 @@ def expand_rig(section, source=None):
     spread = r.boolean("stiffness_spread", True)
     lab = r.mapping("lab_twin", None)
     posts = r.string("posts", "ideal", choices=("ideal", "hydraulic"))
+    # selective inertia scaling of arms and wheels about the axes perpendicular to their
+    # revolute axis (y); 1 = the data sheet's inertias (docs/scene-format.md, bodies[])
+    scaling = r.number("inertia_scaling", 1.0, lo=1.0)
     r.done()
     lab_k = lab_c = None
     if lab is not None:
@@ -76,6 +79,9 @@ def expand_rig(section, source=None):
                        "rotation": R_arm.tolist()})
         bodies.append({"name": wheel_name, "mass": veh["road_wheel"]["mass_kg"],
                        "inertia": veh["road_wheel"]["inertia_kgm2"], "position": axle.tolist()})
+        if scaling != 1.0:
+            for b in bodies[-2:]:
+                b["inertia_scaling"] = {"axis": [0.0, 1.0, 0.0], "factor": scaling}
         pan_top = float(pan["contact_z_m"]) - (deflection if variant == "contact" else 0.0)
         post_pos = [pan["centre_x_m"][k], pan["centre_y_m"]["left" if i < 6 else "right"], pan_top]
         bodies.append({"name": post_name, "mass": veh["post"]["mass_kg"],

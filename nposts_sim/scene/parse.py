@@ -14,6 +14,8 @@ MOTION_TYPES = ("fixed", "harmonic", "ramp", "table", "external")
 MAX_COORD = 1e6     # m: a scene larger than 1000 km is an input error, not a model
 MAX_SPEED = 1e4     # m/s
 MAX_SPIN = 1e5      # rad/s
+MAX_INERTIA_SCALING = 1e4   # inertia_scaling factor cap: the dt gain saturates near 100 (the
+                            # mass's own mobility 1/m then dominates); larger is a typo
 EFFECTS = ("gravity", "joints", "trusses", "rotational_springs", "damping", "friction", "stops",
            "contact", "contact_friction", "hydraulics")
 
@@ -96,8 +98,30 @@ def _body(r, i):
         else:
             r.raw("inertia", None)
             b["inertia"] = np.zeros((3, 3))
+    b["inertia_given"] = b["inertia"]
+    b["inertia_scaling"] = None
+    if r.has("inertia_scaling"):
+        if b["fixed"] or b["kind"] != "rigid":
+            r.fail("inertia_scaling", "only a free rigid body's inertia can be scaled")
+        s = r.mapping("inertia_scaling")
+        axis = s.array("axis", (3,), unit=True)
+        factor = s.number("factor", lo=1.0, hi=MAX_INERTIA_SCALING)
+        s.done()
+        b["inertia_scaling"] = {"axis": axis, "factor": factor}
+        b["inertia"] = scale_inertia_perpendicular(b["inertia"], b["rotation"].T @ axis, factor)
     r.done()
     return b
+
+
+def scale_inertia_perpendicular(I, a, factor):
+    """Selective inertia scaling: the body-frame inertia I with its block perpendicular to the
+    unit axis a (body frame) multiplied by factor; the moment about a (a^T I a) and the
+    products coupling a to the perpendicular plane are kept. For factor >= 1 the result stays
+    positive definite (its Schur complement about a grows); it may break the triangle
+    inequality, which is intended: it is a numerical device, not a physical body."""
+    a = np.asarray(a, float) / np.linalg.norm(a)
+    P = np.eye(3) - np.outer(a, a)
+    return I + (factor - 1.0) * P @ I @ P
 
 
 def _joint(r, bodies):
