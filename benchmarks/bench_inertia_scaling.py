@@ -23,7 +23,6 @@ import argparse
 import statistics
 import time
 
-
 from _util import save, step_cost_us
 
 SAMPLE = 1.0 / 205.0
