@@ -15,8 +15,9 @@ Measured (7 rounds, results/bench_inertia_scaling.json): the estimate grows 12 %
 sample), default scene RTF 6.8 -> 7.7, bolted 39.5 -> 46.4, errors unchanged to 0.007 deg.
 The arm's estimate is then set by what scaling must not touch: its moment about y (0.77 kg
 m^2, in the pins' mobility and under the 2e6 N m/rad stops of its torsion-bar element).
-Forced steps show the estimate is 1.7-2x conservative: stable on the three inputs at 6.1e-4 s
-unscaled; at 6.97e-4 s the unscaled rig fails within 0.04 s (a pin mode: the bolted rig fails
+Forced steps show the estimate is 1.7-2x conservative: stable on the three inputs at 5.42e-4 s
+unscaled and 6.10e-4 s at x16 (both with errors as at the estimate), unscaled also at 6.10e-4 s
+bolted and on the stop-reaching run in contact; at 6.97e-4 s the unscaled rig fails within 0.04 s (a pin mode: the bolted rig fails
 the same way), x4 / x16 pass it bolted and fail at 4.6 / 4.0 s in the stop-reaching run on a
 wheel in contact (a 2 mm asperity stick fails at the same instant: not the asperity spring).
 """
