@@ -33,11 +33,15 @@ KNOBS = {
                        ("brute force", {"contact_search": "brute_force"}, {}, ())],
     "torsion-bar damping form": [("implicit", {"damping_mode": "implicit"}, {}, ()),
                                  ("explicit", {"damping_mode": "explicit"}, {}, ())],
+    # selective mass scaling: arm and wheel inertias perpendicular to their revolute axis
+    "inertia scaling (arms, wheels; x perpendicular moments)": [
+        (f"x{n}", {"inertia_scaling": n}, {}, ()) for n in (1, 4, 16)],
     "effects": [("all", {}, {}, ()), ("no friction", {}, {}, ("friction", "contact_friction")),
                 ("no stops", {}, {}, ("stops",)), ("bolted wheels", {"variant": "bolted"}, {}, ())],
 }
 QUICK_KNOBS = {k: KNOBS[k] for k in ("time step (fraction of the stable limit)",
                                      "contact points per wheel", "contact points on", "torsion-bar damping form",
+                                     "inertia scaling (arms, wheels; x perpendicular moments)",
                                      "effects")}
 
 
@@ -63,8 +67,10 @@ def reference_scene(quick=False):
 
 
 def study_duration(quick=False):
-    """Harmonic runs are cut to this length (s) in the study; ramps run whole."""
-    return 6.0 if quick else 9.0
+    """Harmonic runs are cut to this length (s) in the study; ramps run whole. Harmonic runs
+    ramp their amplitude over 3 s at each end (config/matrix.yaml): 8 s leave the metrics a
+    2 s steady window (6 s left none: the quick study failed in scoring)."""
+    return 8.0 if quick else 9.0
 
 
 def study_run(name, duration):
