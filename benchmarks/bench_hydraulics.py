@@ -46,24 +46,12 @@ def cost_per_step(n_steps, repeats):
 
 
 def tracking(cases):
-    from nposts_sim.drive import smoothstep5
+    from nposts_sim.rig.servo_tracking import shake_tracking
     from nposts_sim.rig.session import RigSession
     sess = RigSession("rig_hydraulic")
     rows = []
     for amp, f in cases:
-        sess.reset()
-        T = sess.sample_period
-        t_on, n_per = 0.5, max(2, int(np.ceil(f)))
-        t_end = t_on + 0.5 + n_per / f
-        err, dp = [], []
-        while sess.t < t_end - 1e-9:
-            t1 = sess.t + T
-            z = amp * smoothstep5(np.array([t1 / t_on]))[0][0] * np.sin(2 * np.pi * f * t1)
-            h = sess.advance(np.full(12, z)).hydraulics
-            if sess.t > t_end - n_per / f + 1e-9:
-                err.append(h.setpoint - h.displacement)
-                dp.append(h.delta_p)
-        err = np.array(err)
+        err, dp = shake_tracking(sess, amp, f)
         rms = float(np.sqrt(np.mean(err ** 2)))
         w = 2 * np.pi * f
         inside = amp * w <= 1.0 and amp * w * w <= 30.0      # post envelope 1 m/s, 30 m/s^2

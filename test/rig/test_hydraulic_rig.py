@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from nposts_sim.core import hydraulics as H
-from nposts_sim.drive import smoothstep5
+from nposts_sim.rig.servo_tracking import shake_tracking
 from nposts_sim.rig.session import HydSample, RigSession
 from nposts_sim.scene import SceneError, load_scene
 
@@ -52,18 +52,7 @@ def test_settled_posts_hold_the_vehicle_at_mid_stroke(rig):
 def _shake_error(rig, amp, f):
     """RMS following error (setpoint - displacement) per post over whole periods, after a
     0.5 s smoothstep onset and 0.5 s of settling."""
-    rig.reset()
-    T = rig.sample_period
-    t_on = 0.5
-    n_per = max(2, int(np.ceil(f)))
-    t_end = t_on + 0.5 + n_per / f
-    err = []
-    while rig.t < t_end - 1e-9:
-        t1 = rig.t + T
-        z = amp * smoothstep5(np.array([t1 / t_on]))[0][0] * np.sin(2 * np.pi * f * t1)
-        h = rig.advance(np.full(12, z)).hydraulics
-        if rig.t > t_end - n_per / f + 1e-9:
-            err.append(h.setpoint - h.displacement)
+    err, _ = shake_tracking(rig, amp, f)
     assert rig.hydraulics_state()["state"] == "running"
     # the energy balance stays closed (the actuator power follows the hydraulic motion);
     # 5e-3: the ideal rig's sampled-power integrals drift ~1e-3 in such runs
