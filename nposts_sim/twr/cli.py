@@ -23,7 +23,8 @@ def run_iterate(a, progress=None, log=None):
     channels = parse_channels(a.channels)
     s = IterationSettings(alpha=a.alpha, tol=a.tol, max_iter=a.max_iter, f_lo=a.f_lo, f_hi=a.f_hi,
                           beta=a.beta, id_duration_s=a.id_duration, id_rms_m=a.id_rms,
-                          nperseg=a.nperseg, id_envelope_margin=a.id_margin).check()
+                          nperseg=a.nperseg, id_envelope_margin=a.id_margin,
+                          frf_update=a.frf_update, secant_min_frac=a.secant_min_frac).check()
     tgt = load_target(a.target, channels)
     rec = window_record(tgt, a.t0, a.t1)
     t0 = time.perf_counter()
@@ -40,7 +41,7 @@ def run_iterate(a, progress=None, log=None):
 
 def cmd_iterate(a):
     from nposts_sim.cli import _progress
-    for name in ("alpha", "tol", "beta", "id_rms", "id_duration"):
+    for name in ("alpha", "tol", "beta", "id_rms", "id_duration", "secant_min_frac"):
         v = getattr(a, name)
         if not v == v or v in (float("inf"), float("-inf")):
             raise InputError(f"--{name.replace('_', '-')} must be a finite number")
@@ -74,6 +75,11 @@ def add_parser(sub, name="iterate", help=None):
     p.add_argument("--id-margin", type=float, default=0.5,
                    help="identification drive peaks within this fraction of the post envelope")
     p.add_argument("--nperseg", type=int, default=1024, help="Welch block length (samples)")
+    p.add_argument("--frf-update", default="none",
+                   help="none | secant: rank-one Broyden update of the FRF per line from each "
+                        "iteration's drive and response changes (docs/drive-iteration.md)")
+    p.add_argument("--secant-min-frac", type=float, default=0.02,
+                   help="secant: skip lines where |dU| is below this fraction of its in-band maximum")
     p.add_argument("--out", required=True, help="output directory")
     p.set_defaults(func=cmd_iterate)
     return p

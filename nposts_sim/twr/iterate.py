@@ -19,6 +19,10 @@
    divergence) in two successive iterations, or exceeds ``div_factor`` x its
    first-iteration error ("diverged"); a rig run that goes unstable stops too ("unstable").
    Results so far are kept; the best iteration (lowest worst-channel error) is reported.
+5. Optional FRF update (``frf_update="secant"``): after iteration k >= 2 (and if it does not
+   stop there), a rank-one Broyden update of H per in-band line of the record's grid from
+   dU = U_k - U_{k-1}, dY = Y_k - Y_{k-1} (``InverseFRF.secant_update``), and G recomputed
+   from it before u_{k+1}; ``frf_lines_updated`` per iteration says on how many lines.
 """
 from __future__ import annotations
 
@@ -31,6 +35,9 @@ from .frf import FRF, identify
 from .inverse import InverseFRF
 from .signals import band_limit, derivatives, end_taper, random_drive
 from .target import Record
+
+
+FRF_UPDATES = ("none", "secant")
 
 
 @dataclass
@@ -50,6 +57,8 @@ class IterationSettings:
     envelope_margin: float = 0.95
     id_envelope_margin: float = 0.5  # the identification drive stays within half the envelope
     seed: int = 0
+    frf_update: str = "none"         # none | secant (Broyden rank-one update per line, k >= 2)
+    secant_min_frac: float = 0.02    # secant: skip lines with |dU| < this x its in-band maximum
 
     def check(self):
         from nposts_sim.errors import InputError
@@ -65,6 +74,10 @@ class IterationSettings:
             raise InputError(f"--id-margin must be in (0, 1], got {self.id_envelope_margin:g}")
         if self.beta < 0:
             raise InputError(f"--beta must be >= 0, got {self.beta:g}")
+        if self.frf_update not in FRF_UPDATES:
+            raise InputError(f"--frf-update must be one of {'|'.join(FRF_UPDATES)}, got {self.frf_update!r}")
+        if not (0.0 < self.secant_min_frac < 1.0):
+            raise InputError(f"--secant-min-frac must be in (0, 1), got {self.secant_min_frac:g}")
         return self
 
 
@@ -236,6 +249,10 @@ def iterate(plant, rec: Record, channels, s: IterationSettings | None = None, fr
         if div:
             status, message = "diverged", div
             break
+        if s.frf_update == "secant" and k >= 2:
+            upd = inv.secant_update(drives[-1] - drives[-2], resp[-1] - resp[-2], fs,
+                                    s.secant_min_frac)
+            it["frf_lines_updated"] = int(upd.sum())
     if status == "max_iter":
         last = iters[-1]
         message = (f"not converged after {s.max_iter} iterations: worst channel "

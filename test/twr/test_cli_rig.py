@@ -24,6 +24,8 @@ def nposts(*args, timeout=600):
     (("--target", BAG, "--alpha", "0"), "--alpha"),
     (("--target", BAG, "--alpha", "nan"), "--alpha"),
     (("--target", BAG, "--tol", "1.5"), "--tol"),
+    (("--target", BAG, "--frf-update", "broyden"), "--frf-update"),
+    (("--target", BAG, "--frf-update", "secant", "--secant-min-frac", "0"), "--secant-min-frac"),
 ])
 def test_bad_input_is_one_line_exit_2_no_traceback(tmp_path, args, words):
     p = nposts("iterate", *args, "--out", tmp_path / "o")

@@ -4,6 +4,7 @@ import pytest
 
 from nposts_sim.errors import InputError
 from nposts_sim.rig.envelope import Envelope
+from nposts_sim.twr.frf import FRF
 from nposts_sim.twr.iterate import IterationSettings, identify_plant, iterate
 from nposts_sim.twr.plant import LinearPlant, rig_like_plant
 from nposts_sim.twr.signals import random_drive
@@ -85,6 +86,60 @@ def test_a_drive_beyond_the_stroke_is_scaled_with_a_warning():
 
 
 def test_bad_settings_are_input_errors():
-    for kw in ({"alpha": 0.0}, {"alpha": -1}, {"tol": 0}, {"max_iter": 0}, {"f_lo": 30.0}):
+    for kw in ({"alpha": 0.0}, {"alpha": -1}, {"tol": 0}, {"max_iter": 0}, {"f_lo": 30.0},
+               {"frf_update": "broyden"}, {"secant_min_frac": 0.0}, {"secant_min_frac": 1.0}):
         with pytest.raises(InputError):
             IterationSettings(**kw).check()
+
+
+def _exact_frf(p, scale=1.0, phase_deg=0.0, f_lo=1.0, f_hi=5.0):
+    """The plant's exact FRF on the Welch grid, optionally scaled everywhere and with a phase
+    error on the lines in [f_lo, f_hi] (a deliberately wrong starting FRF)."""
+    f = np.fft.rfftfreq(1024, 1 / FS)
+    ph = np.where((f >= f_lo) & (f <= f_hi), np.exp(1j * np.deg2rad(phase_deg)), 1.0)
+    H = scale * p.frf(f) * ph[:, None, None]
+    return FRF(f, H, np.ones((f.size, 12)), 35, 1024, FS)
+
+
+def test_secant_update_recovers_from_a_wrong_frf_in_fewer_iterations():
+    # Start from H x 0.6 with a 30 deg phase error on 1-5 Hz. Without an update the error
+    # factor per iteration on those lines is |1 - alpha e^{-j30deg} / 0.6| = 0.58 (0.17 on the
+    # others), so from 92 % at iteration 1 the 1 % tolerance needs about 9 iterations
+    # (measured 10). The secant update corrects H along each iteration's drive change
+    # (measured: 6 iterations). Bounds: none >= 9 (the linear rate), secant <= 7 (one
+    # iteration of margin) and at least 2 fewer than none.
+    p = rig_like_plant()
+    rec = _record(p)
+    wrong = _exact_frf(p, scale=0.6, phase_deg=30.0)
+    n_it = {}
+    for up in ("none", "secant"):
+        res = iterate(p, rec, CH, IterationSettings(alpha=0.7, tol=0.01, max_iter=15, frf_update=up),
+                      frf=wrong)
+        assert res.status == "converged", (up, res.message)
+        n_it[up] = len(res.iterations)
+        if up == "secant":      # updates from iteration 2 on, on most in-band lines
+            assert "frf_lines_updated" not in res.iterations[0]
+            assert all(it["frf_lines_updated"] > 50 for it in res.iterations[1:-1])
+        else:
+            assert all("frf_lines_updated" not in it for it in res.iterations)
+    assert n_it["none"] >= 9 and n_it["secant"] <= 7 and n_it["secant"] <= n_it["none"] - 2, n_it
+
+
+@pytest.mark.parametrize("which", ["exact", "identified"])
+def test_secant_update_does_no_harm_on_a_good_frf(plant_and_frf, which):
+    # With the exact FRF (or the H1 estimate, 2-5 % off) the update only refits H along dU
+    # where it already nearly holds. Tolerance 0.05 % is near the floor both reach (Tikhonov
+    # shrink and the drive tapers), so the update runs for several iterations (measured:
+    # 6 and 7 iterations, the same with and without; errors within 2 % of each other).
+    # Bounds: same count or fewer, every iteration's error within 1.1 x of no update.
+    p, frf = plant_and_frf
+    F = _exact_frf(p) if which == "exact" else frf
+    rec = _record(p)
+    res = {up: iterate(p, rec, CH, IterationSettings(alpha=0.7, tol=0.0005, max_iter=12, frf_update=up),
+                       frf=F) for up in ("none", "secant")}
+    assert res["none"].status == "converged" and res["secant"].status == "converged"
+    en = [it["max_rel_rms_error"] for it in res["none"].iterations]
+    es = [it["max_rel_rms_error"] for it in res["secant"].iterations]
+    assert len(es) <= len(en)
+    assert all(b <= 1.1 * a for a, b in zip(en, es)), (en, es)
+    assert sum(it.get("frf_lines_updated", 0) > 0 for it in res["secant"].iterations) >= 3
