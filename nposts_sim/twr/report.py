@@ -71,13 +71,16 @@ def markdown(doc):
     idn = doc["identification"]
     L += [f"- identification: {idn['n_averages']} Welch averages of {idn['nperseg']} samples "
           f"(df {idn['df_hz']:.3f} Hz), {idn['wall_s']:.1f} s wall", ""]
+    secant = doc["settings"].get("frf_update") == "secant"
     L += ["## Relative RMS error per iteration (%, in band; core window)", "",
-          "| iteration | worst | " + " | ".join(ch) + " | drive peak (mm) | wall (s) |",
-          "|---" * (len(ch) + 4) + "|"]
+          "| iteration | worst | " + " | ".join(ch) + " | drive peak (mm) | wall (s) |"
+          + (" FRF lines updated after it |" if secant else ""),
+          "|---" * (len(ch) + 4 + secant) + "|"]
     for it in doc["iterations"]:
         L.append(f"| {it['iteration']} | {_pct(it['max_rel_rms_error'])} ({it['worst_channel']}) | "
                  + " | ".join(_pct(it["rel_rms_error"][c]) for c in ch)
-                 + f" | {1e3 * max(it['drive_peak_m'].values()):.1f} | {it['wall_s']:.1f} |")
+                 + f" | {1e3 * max(it['drive_peak_m'].values()):.1f} | {it['wall_s']:.1f} |"
+                 + (f" {it.get('frf_lines_updated', '-')} |" if secant else ""))
     if doc["iterations"]:
         b = doc["iterations"][doc["best_iteration"] - 1]
         L += ["", f"## Best iteration ({b['iteration']}) per channel", "",
