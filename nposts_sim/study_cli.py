@@ -15,6 +15,8 @@ import numpy as np
 
 RUNS = ("shake_40mm_1.0hz", "shake_70mm_1.5hz", "ramp_shake_90mm")   # gentle, stops, ramp
 QUICK_RUNS = ("shake_40mm_1.0hz",)
+RUN_LABELS = {"shake_40mm_1.0hz": "gentle shake", "shake_70mm_1.5hz": "shake on the stops",
+              "ramp_shake_90mm": "ramp"}
 
 # knob -> list of (label, rig options, solver options, effects to drop)
 KNOBS = {
@@ -148,8 +150,9 @@ def study(out, quick=False):
                   f"  RTF {np.median([r['rtf'] for r in agg]):.2f}  ({time.perf_counter() - t0:.0f} s)")
     (out / "study.json").write_text(json.dumps(table, indent=2, default=float))
     _markdown(out / "study.md", table)
+    _summary(out / "summary.md", table)
     _pareto(out / "pareto.png", table)
-    print(f"wrote {out / 'study.md'}, {out / 'study.json'}, {out / 'pareto.png'}")
+    print(f"wrote {out / 'study.md'}, {out / 'summary.md'}, {out / 'study.json'}, {out / 'pareto.png'}")
     return table
 
 
@@ -165,6 +168,26 @@ def _markdown(path, table):
                      f"{r['peak_error_deg']:.4f} | {r['rms_error_pct_of_p2p']:.2f} | "
                      f"{r['magnitude_difference_pct']:.2f} | {r['energy_ratio_error']:.2e} | "
                      f"{1e3 * r['max_joint_gap_m']:.2f} | {r['us_per_step']:.1f} | {r['rtf']:.2f} |")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _summary(path, table):
+    """One row per setting, the three runs side by side (the README's table)."""
+    lines = ["| knob | setting | RMS error, deg (% of mean p-p): " + " / ".join(RUN_LABELS.get(r, r) for r in RUNS)
+             + " | RTF (median of the runs) |", "|---|---|---|---|"]
+    last = None
+    for knob in dict.fromkeys(r["knob"] for r in table):
+        for label in dict.fromkeys(r["setting"] for r in table if r["knob"] == knob):
+            rows = {r.get("run"): r for r in table if r["knob"] == knob and r["setting"] == label}
+            name = knob if knob != last else ""
+            last = knob
+            if any("error" in r for r in rows.values()):
+                lines.append(f"| {name} | {label} | failed | |")
+                continue
+            cells = " / ".join(f"{rows[r]['rms_error_deg']:.3f} ({rows[r]['rms_error_pct_of_p2p']:.1f} %)"
+                               if r in rows else "-" for r in RUNS)
+            rtf = statistics.median([r["rtf"] for r in rows.values()])
+            lines.append(f"| {name} | {label} | {cells} | {rtf:.2f} |")
     path.write_text("\n".join(lines) + "\n")
 
 
@@ -213,6 +236,7 @@ def replot(out):
     out = Path(out)
     table = json.loads((out / "study.json").read_text())
     _markdown(out / "study.md", table)
+    _summary(out / "summary.md", table)
     _pareto(out / "pareto.png", table)
     return 0
 
