@@ -18,10 +18,7 @@ localhost only, as test/nodes/rig_dds.py does; the client is rclpy in this proce
 import argparse
 import math
 import os
-import signal
 import statistics
-import subprocess
-import sys
 import tempfile
 import threading
 import time
@@ -30,6 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from _util import save
+
+from nposts_sim import launch  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 RATE_HZ = 205.0
@@ -67,30 +66,11 @@ def cpu_s(pid: int) -> float:
         return float("nan")
 
 
-class NodeProcess:
+class NodeProcess(launch.NodeProcess):
+    """rig_node in the benchmark's own domain."""
+
     def __init__(self, params: dict, log_path: Path):
-        args = [sys.executable, "-m", "nposts_sim.nodes.rig_node", "--ros-args"]
-        for k, v in params.items():
-            args += ["-p", f"{k}:={v}"]
-        self.log_path = log_path
-        self._log = open(log_path, "w")
-        self.proc = subprocess.Popen(args, cwd=REPO, env=isolate_environment(), stdout=self._log,
-                                     stderr=subprocess.STDOUT)
-
-    def stop(self, timeout=20.0) -> int:
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        self._log.close()
-        return self.proc.returncode
-
-    def tail(self, n=15) -> str:
-        self._log.flush()
-        return "\n".join(self.log_path.read_text().splitlines()[-n:])
+        super().__init__("nposts_sim.nodes.rig_node", params, log_path, isolate_environment())
 
 
 class Record:

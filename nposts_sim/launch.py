@@ -19,11 +19,42 @@ def _env():
     return env
 
 
-def _start(module, params, log, env):
-    args = [sys.executable, "-m", module, "--ros-args"]
-    for k, v in params.items():
-        args += ["-p", f"{k}:={v}"]
-    return subprocess.Popen(args, cwd=REPO, env=env, stdout=open(log, "w"), stderr=subprocess.STDOUT)
+class NodeProcess:
+    """`python -m MODULE --ros-args -p k:=v ...` in `env`, its output in `log_path`; used by
+    the launcher, the DDS tests and the node benchmark."""
+
+    def __init__(self, module, params, log_path, env):
+        args = [sys.executable, "-m", module, "--ros-args"]
+        for k, v in params.items():
+            args += ["-p", f"{k}:={v}"]
+        self.log_path = Path(log_path)
+        self._log = open(self.log_path, "w")
+        self.proc = subprocess.Popen(args, cwd=REPO, env=env, stdout=self._log,
+                                     stderr=subprocess.STDOUT)
+
+    def wait(self, timeout):
+        """Exit status within timeout s (subprocess.TimeoutExpired otherwise)."""
+        return self.proc.wait(timeout)
+
+    def log(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text()
+
+    def tail(self, n=15) -> str:
+        return "\n".join(self.log().splitlines()[-n:])
+
+    def stop(self, sig=signal.SIGINT, timeout=20.0) -> int:
+        """Signal a running process (SIGINT: clean shutdown), kill it after timeout s;
+        returns its exit status."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig)
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self._log.close()
+        return self.proc.returncode
 
 
 def ros_replay(bag, out_dir, scene="rig_default", run=None, timeout_s=900.0):
@@ -48,11 +79,11 @@ def ros_replay(bag, out_dir, scene="rig_default", run=None, timeout_s=900.0):
     procs = []
     t0 = time.monotonic()
     try:
-        rig = _start("nposts_sim.nodes.rig_node", {"mode": "lockstep", "scene": scene},
-                     out / "rig_node.log", env)
-        comp = _start("nposts_sim.nodes.comparator_node", comp_params, out / "comparator.log", env)
+        rig = NodeProcess("nposts_sim.nodes.rig_node", {"mode": "lockstep", "scene": scene},
+                          out / "rig_node.log", env)
+        comp = NodeProcess("nposts_sim.nodes.comparator_node", comp_params, out / "comparator.log", env)
         procs = [rig, comp]
-        rep = _start("nposts_sim.nodes.bag_replay", {"bag": str(bag)}, out / "bag_replay.log", env)
+        rep = NodeProcess("nposts_sim.nodes.bag_replay", {"bag": str(bag)}, out / "bag_replay.log", env)
         procs.append(rep)
         if rep.wait(timeout_s) != 0:
             raise NpostsError(f"bag_replay failed: see {out / 'bag_replay.log'}")
@@ -62,12 +93,7 @@ def ros_replay(bag, out_dir, scene="rig_default", run=None, timeout_s=900.0):
         raise NpostsError(f"the ROS replay did not finish within {timeout_s:.0f} s; logs in {out}")
     finally:
         for p in procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-                try:
-                    p.wait(20)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+            p.stop()
     wall = time.monotonic() - t0
     report = json.loads((out / "report" / "report.json").read_text())
     return report, wall

@@ -1,9 +1,6 @@
 """Test helpers for the rig node over real DDS: an isolated ROS domain, the node in a
 subprocess, and a client (rclpy in the pytest process, spun in a background thread)."""
 import os
-import signal
-import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
@@ -11,6 +8,8 @@ from pathlib import Path
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from nposts_sim import launch
 
 REPO = Path(__file__).resolve().parents[2]
 DOMAIN_ID = os.getpid() % 101 + 1  # 1..101: one domain per test run
@@ -25,32 +24,11 @@ def isolate_environment() -> dict:
     return dict(os.environ)
 
 
-class NodeProcess:
-    """`python -m nposts_sim.nodes.rig_node --ros-args -p k:=v ...` with its output in a file."""
+class NodeProcess(launch.NodeProcess):
+    """`python -m nposts_sim.nodes.rig_node --ros-args -p k:=v ...` in this run's domain."""
 
     def __init__(self, params: dict, log_path: Path):
-        args = [sys.executable, "-m", "nposts_sim.nodes.rig_node", "--ros-args"]
-        for k, v in params.items():
-            args += ["-p", f"{k}:={v}"]
-        self.log_path = log_path
-        self._log = open(log_path, "w")
-        self.proc = subprocess.Popen(args, cwd=REPO, env=isolate_environment(), stdout=self._log,
-                                     stderr=subprocess.STDOUT)
-
-    def log(self) -> str:
-        self._log.flush()
-        return self.log_path.read_text()
-
-    def stop(self, sig=signal.SIGINT, timeout=20.0) -> int:
-        if self.proc.poll() is None:
-            self.proc.send_signal(sig)
-            try:
-                self.proc.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        self._log.close()
-        return self.proc.returncode
+        super().__init__("nposts_sim.nodes.rig_node", params, log_path, isolate_environment())
 
 
 class Inbox:

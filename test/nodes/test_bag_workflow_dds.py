@@ -16,7 +16,6 @@ while RMS/peak/r agree to 1e-4 deg - NOT yet explained (suspect: the phase estim
 investigated.
 """
 import json
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -25,7 +24,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "replay"))
 from _bags import SHIPPED, write_excerpt  # noqa: E402
-from rig_dds import REPO, isolate_environment  # noqa: E402
+from rig_dds import isolate_environment  # noqa: E402
+
+from nposts_sim.launch import NodeProcess  # noqa: E402
 
 pytestmark = pytest.mark.dds
 TOL = {"rms_error_deg": 0.03, "peak_error_deg": 0.1, "magnitude_difference_pct": 2.0,
@@ -34,11 +35,7 @@ ANALYSIS = dict(kind="harmonic", frequency_hz=1.0, t_start=0.0, duration_s=3.0, 
 
 
 def _start(module, params, log):
-    args = [sys.executable, "-m", module, "--ros-args"]
-    for k, v in params.items():
-        args += ["-p", f"{k}:={v}"]
-    return subprocess.Popen(args, cwd=REPO, env=isolate_environment(), stdout=open(log, "w"),
-                            stderr=subprocess.STDOUT)
+    return NodeProcess(module, params, log, isolate_environment())
 
 
 @pytest.mark.skipif(not SHIPPED.exists(), reason="bags/shake_70mm_1.0hz not generated")
@@ -64,12 +61,7 @@ def test_ros_path_report_equals_offline(tmp_path):
         print((tmp_path / "replay.log").read_text(), f"total {time.monotonic() - t0:.1f} s")
     finally:
         for p in procs:
-            if p.poll() is None:
-                p.send_signal(2)
-                try:
-                    p.wait(20)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+            p.stop()
     ros = json.loads((out / "report.json").read_text())
     assert ros["analysis"]["n_samples"] == off["analysis"]["n_samples"] - 1
     for k, tol in TOL.items():
