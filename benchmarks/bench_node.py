@@ -14,7 +14,10 @@
      rig/post_commands at 10 kHz (non-holder flood), and with the holder itself flooding at
      10 kHz; a flood's cost is its extra node CPU per sample as % of the quiet node's (in fast
      mode the node's time budget is all of its core, so this is the share of the solver's time
-     the flood takes). Against the bare loop: node CPU per sample (quiet) over
+     the flood takes); then the holder takes a lease (~/acquire) and commands on its own topic
+     while the flood goes to the shared one (`*_leased` windows). `--flood-mode realtime`: the
+     same in realtime, where the budget is the wall clock and the figure the flood's extra CPU in
+     % of one core. Against the bare loop: node CPU per sample (quiet) over
      `RigSession.advance` CPU per sample measured in this process in the same run.
 
 The node runs in a subprocess (`python -m nposts_sim.nodes.rig_node`) in its own ROS domain,
@@ -427,13 +430,34 @@ def take_cost(client, rounds: int = 5, n: int = 900) -> dict:
     return {"take_us_per_msg": statistics.median(take_us), "admit_us_per_msg": statistics.median(select_us)}
 
 
-def floods(window_s: float, rounds: int, logdir: Path) -> dict:
-    """Section 4: quiet / non-holder flood / holder flood windows in one fast-mode node."""
+def call_trigger(client, name: str, timeout: float = 10.0) -> str:
+    """Call a std_srvs/Trigger service; its message (RuntimeError if it fails)."""
+    from std_srvs.srv import Trigger
+    cli = client.node.create_client(Trigger, name)
+    try:
+        if not cli.wait_for_service(timeout_sec=timeout):
+            raise RuntimeError(f"{name}: no service")
+        future = cli.call_async(Trigger.Request())
+        end = time.monotonic() + timeout
+        while not future.done() and time.monotonic() < end:
+            time.sleep(0.002)
+        res = future.result()
+        if res is None or not res.success:
+            raise RuntimeError(f"{name}: {res.message if res else 'no answer'}")
+        return res.message
+    finally:
+        client.node.destroy_client(cli)
+
+
+def floods(window_s: float, rounds: int, logdir: Path, mode: str = "fast") -> dict:
+    """Section 4: quiet / non-holder flood / holder flood windows in one node (fast mode, or
+    realtime: there the node's time budget is the wall clock, so the flood's cost is its extra
+    CPU in % of one core, `core_pct`)."""
     import subprocess
     import sys
     from diagnostic_msgs.msg import DiagnosticArray
     from rosgraph_msgs.msg import Clock
-    node = NodeProcess({"scene": "rig_default", "mode": "fast", "diagnostics_rate_hz": 5.0},
+    node = NodeProcess({"scene": "rig_default", "mode": mode, "diagnostics_rate_hz": 5.0},
                        logdir / "rig_node_flood.log")
     client = Client("bench_node_flood_client")
     try:
@@ -451,9 +475,10 @@ def floods(window_s: float, rounds: int, logdir: Path) -> dict:
 
         def window(kind):
             flood = None
-            if kind != "quiet":
+            if not kind.startswith("quiet"):
                 flood = subprocess.Popen([sys.executable, str(FLOOD_PY), "rig/post_commands", "10000",
-                                          str(int(10000 * (window_s + 5))), str(window_s + 3.0), "0.03"],
+                                          str(int(10000 * (window_s + 5))), str(window_s + 3.0), "0.03"]
+                                         + (["nowait"] if kind.endswith("leased") else []),   # nobody reads it
                                          env=isolate_environment(), stdout=subprocess.PIPE, text=True)
                 time.sleep(1.5)                           # the flood process is matched and running
             v0, w0, c0 = diag.last(), time.monotonic(), cpu_s(node.proc.pid)
@@ -469,6 +494,7 @@ def floods(window_s: float, rounds: int, logdir: Path) -> dict:
             samples = (s1 - s0) / PERIOD_NS
             return {"kind": kind, "wall_s": w1 - w0, "samples": samples, "rtf": samples * PERIOD / (w1 - w0),
                     "node_cpu_ms_per_sample": 1e3 * (c1 - c0) / samples if samples else float("nan"),
+                    "node_core_pct": 100.0 * (c1 - c0) / (w1 - w0),
                     "flood_sent_total": sent,
                     "rejected_authority": int(v1.get("rejected_authority", 0)) - int(v0.get("rejected_authority", 0)),
                     "coalesced": int(v1.get("coalesced", 0)) - int(v0.get("coalesced", 0)),
@@ -479,22 +505,41 @@ def floods(window_s: float, rounds: int, logdir: Path) -> dict:
         for _ in range(rounds):
             rows.append(window("quiet"))
             rows.append(window("non_holder_flood"))
+        # the holder takes a lease (~/acquire) and commands on its own topic: the shared one,
+        # where the flood goes, is not read by the node then
+        lease_topic = call_trigger(client, "/rig_node/acquire")
+        shared = cmd.pub
+        with cmd.lock:
+            cmd.pub = client.node.create_publisher(cmd.msg_type, lease_topic, 10)
+        cmd.wait_matched()
+        time.sleep(1.0)
+        for _ in range(rounds):
+            rows.append(window("quiet_leased"))
+            rows.append(window("non_holder_flood_leased"))
+        call_trigger(client, "/rig_node/release")
+        with cmd.lock:
+            cmd.pub = shared
+        time.sleep(1.0)
         cmd.stop()                                        # the flood process becomes the holder
         time.sleep(1.0)
         for _ in range(rounds):
             rows.append(window("holder_flood"))
         own = take_cost(client)
-        med = {k: statistics.median([r["node_cpu_ms_per_sample"] for r in rows if r["kind"] == k])
-               for k in ("quiet", "non_holder_flood", "holder_flood")}
+        kinds = ("quiet", "non_holder_flood", "quiet_leased", "non_holder_flood_leased", "holder_flood")
+        med = {k: statistics.median([r["node_cpu_ms_per_sample"] for r in rows if r["kind"] == k]) for k in kinds}
         nh = [r for r in rows if r["kind"] == "non_holder_flood"]
         rate = statistics.median([r["rejected_authority"] / r["wall_s"] for r in nh])
         samples_per_s = statistics.median([r["samples"] / r["wall_s"] for r in nh])
         per_msg_us = 1e3 * (med["non_holder_flood"] - med["quiet"]) * samples_per_s / rate if rate else float("nan")
-        return {"windows": rows, "cpu_ms_per_sample_median": med, "own_cost": own,
+        core = {k: statistics.median([r["node_core_pct"] for r in rows if r["kind"] == k]) for k in kinds}
+        base = {"non_holder_flood": "quiet", "holder_flood": "quiet", "non_holder_flood_leased": "quiet_leased"}
+        return {"mode": mode, "windows": rows, "cpu_ms_per_sample_median": med, "own_cost": own,
+                "node_core_pct_median": core,
+                "extra_core_pct": {k: core[k] - core[b] for k, b in base.items()},
                 "non_holder_msgs_per_s": rate, "node_cpu_us_per_flood_msg": per_msg_us,
                 "own_share_of_realtime_budget_pct_at_10khz": 100.0 * 10_000 * (own["take_us_per_msg"] +
                                                                               own["admit_us_per_msg"]) * 1e-6,
-                "cost_pct": {k: 100.0 * (med[k] / med["quiet"] - 1.0) for k in ("non_holder_flood", "holder_flood")}}
+                "cost_pct": {k: 100.0 * (med[k] / med[b] - 1.0) for k, b in base.items()}}
     finally:
         client.close()
         node.stop()
@@ -561,6 +606,7 @@ def main():
     ap.add_argument("--steps", type=int, default=20, help="latency steps")
     ap.add_argument("--flood-window", type=float, default=8.0, help="section 4 window, wall s")
     ap.add_argument("--flood-rounds", type=int, default=2)
+    ap.add_argument("--flood-mode", default="fast", choices=("fast", "realtime"), help="section 4's node mode")
     ap.add_argument("--sections", default="1234", help="which sections to run, e.g. 34")
     ap.add_argument("--out", default="bench_node", help="results/<out>.json")
     a = ap.parse_args()
@@ -643,8 +689,9 @@ def main():
                   f"preempted): fast {fa['rtf_per_cpu_s']:.2f} vs offline {off['rtf_per_cpu_s_median']:.2f} "
                   f"= {cpu_ratio * 100:.0f} %  (context only, the target is on wall-clock RTF)")
         if "4" in a.sections:
-            print(f"\n[4] floods (fast mode; windows of {a.flood_window:g} s, {a.flood_rounds} rounds) ...", flush=True)
-            fl = floods(a.flood_window, a.flood_rounds, logdir)
+            print(f"\n[4] floods ({a.flood_mode} mode; windows of {a.flood_window:g} s, {a.flood_rounds} rounds) ...",
+                  flush=True)
+            fl = floods(a.flood_window, a.flood_rounds, logdir, a.flood_mode)
             res["floods"] = fl
             for r in fl["windows"]:
                 print(f"  {r['kind']:17s} node CPU {r['node_cpu_ms_per_sample']:.3f} ms/sample, RTF {r['rtf']:.2f}, "
@@ -653,10 +700,13 @@ def main():
             med = fl["cpu_ms_per_sample_median"]
             bare = off["bare_advance_cpu_ms_median"]
             res["node_over_bare_advance"] = med["quiet"] / bare
-            for k, label in (("non_holder_flood", "non-holder flood"), ("holder_flood", "holder flood")):
+            for k, label in (("non_holder_flood", "non-holder flood"), ("holder_flood", "holder flood"),
+                             ("non_holder_flood_leased", "non-holder flood, holder on a lease")):
                 c = fl["cost_pct"][k]
-                print(f"  10 kHz {label}: +{c:.1f} % node CPU per sample (target < 10 %: "
-                      f"{'MET' if c < 10.0 else 'NOT MET'})")
+                x = fl["extra_core_pct"][k]
+                budget = c if a.flood_mode == "fast" else x   # fast: the budget is the sample; realtime: the core
+                print(f"  10 kHz {label}: +{c:.1f} % node CPU per sample, +{x:.1f} % of one core (target < 10 % of "
+                      f"the time budget: {'MET' if budget < 10.0 else 'NOT MET'})")
             own = fl["own_cost"]
             print(f"  per non-holder flood message: node CPU {fl['node_cpu_us_per_flood_msg']:.1f} us in all "
                   f"({fl['non_holder_msgs_per_s']:.0f} msg/s reached the node), of which our take "
@@ -666,7 +716,9 @@ def main():
                   f"(the realtime node's time budget is its core)")
             r = med["quiet"] / bare
             print(f"  node CPU per sample (quiet, median) {med['quiet']:.3f} ms vs bare RigSession.advance "
-                  f"{bare:.3f} ms (this process, same run) = {r:.2f}x (target <= 1.2x: {'MET' if r <= 1.2 else 'NOT MET'})")
+                  f"{bare:.3f} ms (this process, same run) = {r:.2f}x" + (
+                      f" (target <= 1.2x: {'MET' if r <= 1.2 else 'NOT MET'})" if a.flood_mode == "fast"
+                      else " (realtime: includes the idle executor's timer wake-ups)"))
     res["machine"]["load_avg_end"] = os.getloadavg()
     print(f"\nload average at end {res['machine']['load_avg_end'][0]:.2f}; one run, shared 2-core machine: "
           f"treat the figures as indicative.")

@@ -80,11 +80,73 @@ def legacy_publish(node):
     return publish
 
 
+def probe(sess, console, node, zs, publish, rounds):
+    """Where the node's extra time per sample goes: the thread CPU inside RigSession.advance
+    alone (each call timed), in the bare loop, in the node's loop, and in the bare loop with a
+    memory sweep of N bytes between samples (the sweep's own time not counted: it only evicts
+    the solver's data from the caches, the cache-pollution hypothesis varied alone)."""
+    inner = [0.0]
+    advance = sess.advance
+
+    def timed(z, k=1):
+        t0 = time.thread_time()
+        r = advance(z, k)
+        inner[0] += time.thread_time() - t0
+        return r
+    sess.advance = timed
+    n = len(zs)
+    sweeps = {f"bare+sweep_{mb}MiB": np.zeros(int(mb * 2 ** 20) // 8) for mb in (0.5, 4, 32)}
+
+    def bare(buf=None):
+        sess.reset()
+        inner[0] = 0.0
+        c0 = time.thread_time()
+        for z in zs:
+            if buf is not None:
+                buf += 1.0                                 # writes every cache line of buf
+            sess.advance(z, 1)
+        return inner[0] / n, (time.thread_time() - c0) / n
+
+    def node_loop():
+        console.on_sample = publish
+        sess.reset()
+        console.shaper.reset()
+        inner[0] = 0.0
+        c0 = time.thread_time()
+        for z in zs:
+            console.setpoint.hold(z, "bench")
+            node._drain()
+            console.advance()
+        return inner[0] / n, (time.thread_time() - c0) / n
+
+    loops = {"bare": bare, "node": node_loop, **{k: (lambda b=b: bare(b)) for k, b in sweeps.items()}}
+    for f in loops.values():
+        f()
+    rows = {k: [] for k in loops}
+    load0 = os.getloadavg()
+    for _ in range(rounds):
+        for k, f in loops.items():
+            rows[k].append(f())
+    print(f"bench_node_sample --probe: {n} samples x {rounds} rounds, loops in turn; load average "
+          f"{load0[0]:.2f} at start, {os.getloadavg()[0]:.2f} at end; thread CPU per sample, medians")
+    base = statistics.median(r[0] for r in rows["bare"])
+    out = {}
+    for k, r in rows.items():
+        inside, whole = statistics.median(x[0] for x in r), statistics.median(x[1] for x in r)
+        out[k] = {"inside_advance_ms": 1e3 * inside, "loop_ms": 1e3 * whole}
+        print(f"  {k:20s} inside RigSession.advance {1e3 * inside:.3f} ms ({inside / base:.3f}x the bare loop's), "
+              f"whole loop {1e3 * whole:.3f} ms")
+    save("bench_node_sample_probe", {"samples": n, "rounds": rounds, "rows": {k: [list(x) for x in v] for k, v in rows.items()},
+                                     "medians": out, "load_avg_start": load0, "load_avg_end": os.getloadavg()})
+    sess.advance = advance
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--samples", type=int, default=600)
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--out", default="bench_node_sample")
+    ap.add_argument("--probe", action="store_true", help="where the extra time goes (see probe())")
     a = ap.parse_args()
     os.environ["ROS_DOMAIN_ID"] = str(150 + os.getpid() % 80)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -129,6 +191,9 @@ def main():
             threads.setdefault(publish, []).append((time.thread_time() - t0) / n)
             return (time.process_time() - c0) / n
 
+        if a.probe:
+            probe(sess, console, node, zs, current, a.rounds)
+            return
         loops = {"bare": bare, "node": lambda: node_loop(current), "node_message_objects": lambda: node_loop(legacy)}
         for f in loops.values():
             f()                                            # warm-up

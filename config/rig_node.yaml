@@ -16,6 +16,7 @@
     watchdog_action: hold     # realtime, no command for command_timeout_s: hold | neutral (ramp to mid-stroke)
     neutral_speed_mps: 0.02   # watchdog neutral: the posts ramp to mid-stroke at this speed (m/s)
     max_command_age_s: 0.5    # stamped commands older than this (in the stamps' clock) are rejected
+    lease_s: 5.0              # ~/acquire: the lease lasts this long (wall clock) after the acquire and every command
     stamp_clock: sim          # header stamps: sim (simulation time) | ros (the ROS clock = wall time; realtime only)
     step_samples: 1           # samples per ~/step call (or publish N on ~/step_request, std_msgs/UInt32)
     marker_rate_hz: 20.0      # vehicle/markers, wall clock

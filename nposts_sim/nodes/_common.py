@@ -134,7 +134,8 @@ class GidSubscription(Waitable):
 
     _RCL_RET_OK = 0
 
-    def __init__(self, node, msg_type, topic: str, qos: QoSProfile, callback, callback_group=None):
+    def __init__(self, node, msg_type, topic: str, qos: QoSProfile, callback, callback_group=None,
+                 wake: bool = True):
         super().__init__(callback_group or node.default_callback_group)
         if msg_type.__class__._TYPE_SUPPORT is None:
             msg_type.__class__.__import_type_support__()
@@ -150,7 +151,11 @@ class GidSubscription(Waitable):
         if self._rcutils.rcutils_uint8_array_init(ctypes.byref(self._buffer), 4096,
                                                   ctypes.byref(allocator)) != 0:
             raise MemoryError("cannot allocate the serialized-message buffer")
-        node.add_waitable(self)
+        # wake=False: not in the executor's wait set, so an arrival never wakes the executor;
+        # the owner drains it (rig_node: before every sample)
+        self._wake = wake
+        if wake:
+            node.add_waitable(self)
         self._node = node
 
     def __enter__(self):
@@ -200,7 +205,8 @@ class GidSubscription(Waitable):
 
     def destroy(self):
         if self._handle is not None:
-            self._node.remove_waitable(self)
+            if self._wake:
+                self._node.remove_waitable(self)
             self._handle.destroy_when_not_in_use()  # buffer kept: an executor may still hold it
             self._handle = None
 

@@ -5,7 +5,8 @@ Inputs (one adapter each in msg_adapters): forward commands (Float64MultiArray),
 trajectories, by-name setpoints (JointState). Outputs: post and road-arm JointStates,
 /joint_states (every joint) and /clock once per sample, /diagnostics at 1 Hz, markers at about
 20 Hz, robot_description (latched URDF). Services ~/reset, ~/pause, ~/step (step_samples) and
-the topic ~/step_request (UInt32: N samples). Scenes with servo-hydraulic posts add a
+the topic ~/step_request (UInt32: N samples); ~/acquire and ~/release, a lease of the posts on
+a command topic of the caller's own (rig/lease.py). Scenes with servo-hydraulic posts add a
 valve-command input, the e-stop topic, the per-post hydraulic feedback once per sample, the
 interlock state in /diagnostics and the services ~/estop, ~/hydraulics, ~/clear_trip; ideal-post
 scenes create none of these. See docs/ros-interface.md for topics, QoS and units.
@@ -50,6 +51,8 @@ PARAMETERS = {
     "watchdog_action": ("hold", "on command timeout (realtime): hold | neutral"),
     "neutral_speed_mps": (0.02, "watchdog neutral: speed of the ramp to mid-stroke (m/s)"),
     "max_command_age_s": (0.5, "stamped commands older than this (s, in the stamps' clock) are rejected"),
+    "lease_s": (5.0, "~/acquire: the lease lasts this long (wall clock, s) after the acquire and after every "
+                     "command on its topic"),
     "stamp_clock": ("sim", "header stamps: sim (simulation time) | ros (the node's ROS clock; realtime only)"),
     "step_samples": (1, "samples per ~/step call"),
     "marker_rate_hz": (20.0, "vehicle/markers publication rate (wall clock)"),
@@ -73,7 +76,8 @@ PARAMETERS = {
     "hydraulic_states_topic": ("rig/hydraulic_states", "Float64MultiArray output, 9 quantities x the posts (hydraulic)"),
 }
 CONSOLE_PARAMETERS = ("mode", "command_timeout_s", "envelope_policy", "watchdog_action", "neutral_speed_mps",
-                      "max_command_age_s", "command_level")
+                      "max_command_age_s", "command_level", "lease_s")
+LEASE_CHECK_S = 0.1  # how often a lease's expiry is checked (wall clock)
 FAST_SLICE_S = 0.02  # fast mode and realtime catch-up: return to the executor after this much work
 LEVELS = {"ok": OK, "warn": WARN, "error": ERROR, "stale": STALE}
 
@@ -112,16 +116,20 @@ class RigNode(Node):
         self.pub_markers = self.create_publisher(MarkerArray, p["markers_topic"], MARKER_QOS)
         self.create_publisher(String, p["robot_description_topic"], LATCHED_QOS).publish(
             String(data=rig_urdf(session.body_poses(), p["frame_id"])))
-        self.subs = [self._input(Float64MultiArray, "post_commands_topic", self._on_commands),
-                     self._input(JointTrajectory, "post_trajectory_topic", self._on_trajectory),
-                     self._input(JointState, "post_setpoints_topic", self._on_setpoints)]
+        self.shared = [(Float64MultiArray, p["post_commands_topic"], self._on_commands),
+                       (JointTrajectory, p["post_trajectory_topic"], self._on_trajectory),
+                       (JointState, p["post_setpoints_topic"], self._on_setpoints)]
+        self.subs, self.fixed_subs, self._reading = [], [], None
+        self._read_commands("")
         self.create_service(Trigger, "~/reset", self._service(lambda _r: c.reset(), restart=True))
         self.create_service(SetBool, "~/pause", self._service(lambda r: c.pause(r.data)))
         self.create_service(Trigger, "~/step", self._service(lambda _r: self._step(p["step_samples"])))
+        self.create_service(Trigger, "~/acquire", self._service(self._acquire))
+        self.create_service(Trigger, "~/release", self._service(lambda _r: self._swapped(c.release())))
         self.create_subscription(UInt32, "~/step_request", lambda m: self._step(int(m.data)), COMMAND_READER_QOS)
         if self.hydraulic:  # nothing of this exists for ideal posts
             self.pub_hyd = self.create_publisher(Float64MultiArray, p["hydraulic_states_topic"], STATE_QOS)
-            self.subs.append(self._input(Float64MultiArray, "valve_commands_topic", self._on_valve, "valve"))
+            self.fixed_subs.append(self._input(Float64MultiArray, p["valve_commands_topic"], self._on_valve, "valve"))
             estop = lambda m: c.set_estop(estop_requested(m), p["estop_topic"])  # noqa: E731
             self.create_subscription(Bool, p["estop_topic"], estop, ESTOP_QOS)
             # the latched reader does not match volatile publishers (the volatile reader above
@@ -139,6 +147,7 @@ class RigNode(Node):
             self.create_timer(0.0, lambda: c.tick_fast(self._drain, FAST_SLICE_S, self.context.ok))
         self.create_timer(1.0 / p["diagnostics_rate_hz"], self._publish_diagnostics)
         self.create_timer(1.0 / p["marker_rate_hz"], self._publish_markers)
+        self.create_timer(LEASE_CHECK_S, self._check_lease)
         Stages("rig_node").ready(
             f"mode={self.mode}, {session.sample_rate_hz} samples/s (solver step {session.dt:.4g} s), "
             f"envelope +-{c.stroke} m, {c.speed} m/s, {c.accel} m/s^2 ({p['envelope_policy']})"
@@ -157,9 +166,7 @@ class RigNode(Node):
             log.info(text)
 
     # --- inputs: admitted per publisher, coalesced, then decoded (RigConsole.select) ----------
-    def _input(self, msg_type, topic_param: str, handler, level: str = "displacement"):
-        topic = self.params[topic_param]
-
+    def _input(self, msg_type, topic: str, handler, level: str = "displacement"):
         def on_batch(batch):
             for i in self.console.select([(gid, wall) for _, gid, wall in batch], topic, level):
                 raw, gid, wall = batch[i]
@@ -167,11 +174,41 @@ class RigNode(Node):
                     handler(sub.decode(raw), gid, wall, topic)
                 except AdapterError as exc:
                     self.console.reject(exc.reason, topic, str(exc))
-        sub = GidSubscription(self, msg_type, topic, COMMAND_READER_QOS, on_batch)
+        # realtime and fast take the readers before every sample (and every tick), so they stay
+        # out of the executor's wait set: a flood's arrivals would wake it per message (92 us
+        # of node CPU per message against 17 us, benchmarks/bench_flood_receive.py); lockstep
+        # samples on arrival, so there the readers wake the executor
+        sub = GidSubscription(self, msg_type, topic, COMMAND_READER_QOS, on_batch, wake=self.mode == "lockstep")
         return sub
+
+    def _read_commands(self, token: str) -> None:
+        """The displacement inputs: the shared topics, or (leased) the lease's topic alone."""
+        for sub in self.subs:
+            sub.destroy()
+        self.subs = ([self._input(Float64MultiArray, f"{self.params['post_commands_topic']}/{token}",
+                                  self._on_commands)] if token
+                     else [self._input(*entry) for entry in self.shared])
+        self._reading = token
+
+    def _acquire(self, _req):
+        ok, token = self.console.acquire()
+        if not ok:
+            return False, token
+        self._read_commands(token)
+        return True, self.subs[0].topic_name   # the client publishes its commands there
+
+    def _swapped(self, result):
+        self._read_commands(self.console.lease.token)
+        return result
+
+    def _check_lease(self) -> None:
+        if self.console.lease_token() != self._reading:   # lapsed, or ended by ~/reset
+            self._read_commands(self.console.lease.token)
 
     def _drain(self) -> None:
         for sub in self.subs:
+            sub.drain()
+        for sub in self.fixed_subs:
             sub.drain()
 
     def _on_commands(self, msg, gid, wall, topic):
@@ -222,8 +259,9 @@ class RigNode(Node):
     def _service(self, action, restart=False):
         def serve(req, res):
             res.success, res.message = action(req)
-            if restart and res.success:   # /clock restarts with the time
+            if restart and res.success:   # /clock restarts with the time; a lease ends
                 self.pub_clock.publish(clock_msg(self.session.t))
+                self._check_lease()
             return res
         return serve
 

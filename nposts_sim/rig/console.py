@@ -7,7 +7,9 @@ What a rig's operator console does between the command inputs and the simulated 
    hydraulic level and state, then the **control authority** - the first publisher (gid)
    whose command is accepted holds the posts until it is silent for `command_timeout_s`
    (wall clock) or `reset()`; every other publisher is rejected (`authority`). A change of
-   holder is a **handover**, counted with its time and the two gids.
+   holder is a **handover**, counted with its time and the two gids. Or explicitly: a
+   **lease** (`acquire` / `release`, rig/lease.py) on a command topic of the client's own, while
+   which the shared command topics are not read at all.
 2. **Coalescing** (`select`): of a batch of messages taken together, only the holder's
    latest per sample slot is decoded (a flood costs a take and a compare per message);
    lockstep keeps every message (one sample per command).
@@ -47,6 +49,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from .envelope import CommandShaper, Envelope
+from .lease import CommandLease
 from .trajectory import Trajectory, sample_trajectory
 
 MODES = ("realtime", "fast", "lockstep")
@@ -69,6 +72,7 @@ class ConsoleConfig(NamedTuple):
     max_command_age_s: float = 0.5
     command_level: str = "displacement"
     max_lead_s: float = 0.1
+    lease_s: float = 5.0
 
     def check(self, hydraulic: bool) -> None:
         """ValueError naming the bad setting."""
@@ -77,7 +81,7 @@ class ConsoleConfig(NamedTuple):
         for name, allowed in choices.items():
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} must be one of {allowed}, got {getattr(self, name)!r}")
-        for name in ("command_timeout_s", "neutral_speed_mps", "max_lead_s"):
+        for name in ("command_timeout_s", "neutral_speed_mps", "max_lead_s", "lease_s"):
             if not getattr(self, name) > 0.0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
         if self.command_level == "valve" and not hydraulic:
@@ -226,6 +230,7 @@ class RigConsole:
         self.shaper = CommandShaper(Envelope(env.stroke_m, env.speed_mps, env.accel_mps2), self.period, n)
         self.setpoint = Setpoint(n, self.period)
         self.authority = Authority(config.command_timeout_s)
+        self.lease = CommandLease(config.lease_s)
         self.rejected = dict.fromkeys(REJECT_REASONS + (HYDRAULIC_REJECT_REASONS if self.hydraulic else ()), 0)
         self.valve_u = np.zeros(n)         # valve level: the held valve command
         self.estop_engaged = False         # last value on the e-stop topic
@@ -339,6 +344,7 @@ class RigConsole:
     def _accepted(self, gid: bytes) -> None:
         now = self.clock()
         self.authority.took(gid, now, self.session.t)
+        self.lease.renew(now)          # while leased, only the lease's topic is read
         self.accepted += 1
         self.last_command_wall = now
         if self.watchdog_tripped:
@@ -502,6 +508,7 @@ class RigConsole:
     def tick_fast(self, take: Callable[[], None], budget_s: float, ok: Callable[[], bool] = lambda: True) -> None:
         """Fast mode: samples (each after a take) for budget_s of wall time, while ok()."""
         if self.paused or self.fault:
+            take()          # commands are admitted (and counted) while paused, as in realtime
             time.sleep(0.002)
             return
         stop = self.clock() + budget_s
@@ -588,6 +595,38 @@ class RigConsole:
                 + (f" ({h['post']})" if h.get("post") else "")
                 + (", e-stop engaged" if self.estop_engaged else ""))
 
+    # --- the command lease (rig/lease.py) ---------------------------------------------------
+    def acquire(self):
+        """(ok, token or why not): a lease of the posts on a topic of the caller's own."""
+        if self.level != "displacement":
+            return False, "command_level valve: leases are for displacement commands"
+        if self.lease.active:
+            return False, f"leased ({self.lease.token}): wait for ~/release or for it to lapse ({self.cfg.lease_s} s)"
+        a = self.authority
+        if a.holder and self.clock() - a.last_s <= a.timeout_s:
+            return False, (f"posts held by publisher {gid_hex(a.holder)} on the shared topics "
+                           f"(free once it is silent for {a.timeout_s} s)")
+        a.release()
+        token = self.lease.acquire(self.clock())
+        self.log("info", f"posts leased ({token})")
+        self.notify()
+        return True, token
+
+    def release(self, why: str = "released (~/release)"):
+        if not self.lease.active:
+            return False, "no lease"
+        token = self.lease.end(why)
+        self.authority.release()
+        self.log("info", f"lease {token} ended: {why}; the shared command topics are read again")
+        self.notify()
+        return True, f"{token} {why}"
+
+    def lease_token(self) -> str:
+        """The lease in force ("" = none); a lease without a command for lease_s ends here."""
+        if self.lease.expired(self.clock()):
+            self.release(f"lapsed (no command for {self.cfg.lease_s} s)")
+        return self.lease.token
+
     # --- services: (success, message) -----------------------------------------------------
     def reset(self):
         if self.hydraulic and self.estop_engaged:
@@ -596,6 +635,8 @@ class RigConsole:
         self.shaper.reset()
         self.setpoint = Setpoint(self.n, self.period)
         self.authority.release()  # reset releases the posts (the handover count is kept)
+        if self.lease.active:
+            self.lease.end("reset")
         self.fault = ""
         self.watchdog_tripped = False
         self.last_command_wall = None
@@ -723,7 +764,9 @@ class RigConsole:
                   "rejected_total": sum(self.rejected.values()), "clamped": self.clamped,
                   "coalesced": self.coalesced + self.setpoint.coalesced,
                   "faults": self.faults, "fault": self.fault or "none", "overruns": self.overruns,
-                  "lost_time_s": self.lost_time_s, "max_batch": self.max_batch}
+                  "lost_time_s": self.lost_time_s, "max_batch": self.max_batch,
+                  "lease": self.lease.token or "none", "leases": self.lease.granted,
+                  "last_lease_end": self.lease.last_end}
         values.update(self.limiting())
         values.update({f"rejected_{k}": v for k, v in self.rejected.items()})
         return values

@@ -131,3 +131,86 @@ def test_a_flood_from_a_second_process_never_takes_the_posts(tmp_path):
     finally:
         c.close()
         assert proc.stop(signal.SIGINT) == 0, proc.log()[-2000:]
+
+
+@pytest.mark.dds
+def test_a_lease_keeps_a_flood_on_the_shared_topic_out_of_the_node(tmp_path):
+    # ~/acquire: the holder commands on a topic of its own; the node then does not read the
+    # shared rig/post_commands at all, so a 10 kHz flood there never reaches it (not even as
+    # rejected messages); ~/release reads the shared topic again
+    proc = NodeProcess({"mode": "realtime", "scene": "rig_bolted", "command_timeout_s": 1.0,
+                        "diagnostics_rate_hz": 5.0, "lease_s": 3.0}, tmp_path / "rig_node.log")
+    c = Client("lease_holder")
+    try:
+        posts = c.subscribe(JointState, "rig/post_states")
+        diag = c.subscribe(DiagnosticArray, "/diagnostics")
+        try:
+            c.call(Trigger, "/rig_node/reset", Trigger.Request(), timeout=STARTUP_S)
+        except TimeoutError:
+            raise AssertionError("rig_node did not come up:\n" + proc.log())
+        assert posts.wait_matched() and diag.wait_matched(), proc.log()
+        res = c.call(Trigger, "/rig_node/acquire", Trigger.Request())
+        assert res.success and res.message == "/rig/post_commands/lease_1", res.message
+        assert not c.call(Trigger, "/rig_node/acquire", Trigger.Request()).success   # one at a time
+        cmd = c.publisher(Float64MultiArray, res.message)
+        assert c.wait_matched(cmd)
+        cmd.publish(msg_from_post_z(np.zeros(12)))
+        m = diag.wait_for(lambda m: status_values(m.status[0])["command_holder"] != "none", 5.0)
+        assert m is not None, proc.log()[-2000:]
+        before = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
+        assert before["lease"] == "lease_1"
+        sent, stop = [], threading.Event()
+
+        def holder():
+            t0, k = time.monotonic(), 0
+            while not stop.is_set():
+                t = k / HOLDER_RATE
+                cmd.publish(msg_from_post_z(np.full(12, HOLDER_M * math.sin(2 * math.pi * HOLDER_HZ * t))))
+                sent.append(t)
+                k += 1
+                time.sleep(max(0.0, t0 + k / HOLDER_RATE - time.monotonic()))
+
+        th = threading.Thread(target=holder, daemon=True)
+        th.start()
+        flood = subprocess.run([sys.executable, str(Path(__file__).with_name("flood.py")), "rig/post_commands",
+                                str(FLOOD_HZ), str(FLOOD_MAX // 2), str(FLOOD_S / 2), str(FLOOD_M), "nowait"],
+                               env=isolate_environment(), capture_output=True, text=True, timeout=60)
+        stop.set()
+        th.join(2.0)
+        assert flood.returncode == 0, flood.stderr
+        res = json.loads(flood.stdout.strip().splitlines()[-1])
+        time.sleep(0.5)
+        after = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
+        z = np.array([arrays_from_joint_state(m, POSTS)[0] for m in posts.msgs()])
+        print(f"lease: flood {res['sent']} messages on the shared topic, rejected_authority "
+              f"{int(after['rejected_authority']) - int(before['rejected_authority'])}; holder sent {len(sent)}, "
+              f"accepted {int(after['accepted']) - int(before['accepted'])}, peak {np.max(np.abs(z)) * 1e3:.3f} mm")
+        assert res["sent"] >= 10_000, "the flood did not flood"
+        assert np.max(np.abs(z)) <= HOLDER_M + 1e-9       # as in the test above
+        assert after["command_holder"] == before["command_holder"] and after["lease"] == "lease_1"
+        assert int(after["handovers"]) == int(before["handovers"])
+        assert not any(status_values(m.status[0])["watchdog"] == "tripped" for m in diag.msgs())
+        # the flood never reached the node: not one of its messages was taken to be refused
+        assert int(after["rejected_total"]) == int(before["rejected_total"])
+        accepted = int(after["accepted"]) - int(before["accepted"])
+        coalesced = int(after["coalesced"]) - int(before["coalesced"])
+        assert len(sent) - coalesced <= accepted <= len(sent)
+
+        ok = c.call(Trigger, "/rig_node/release", Trigger.Request())
+        assert ok.success and "released" in ok.message
+        other = c.publisher(Float64MultiArray, "rig/post_commands", separate_node="after_lease")
+        assert c.wait_matched(other)                   # the shared topic is read again
+        n0 = len(posts.msgs())
+        end = time.monotonic() + 10.0
+        while time.monotonic() < end:
+            other.publish(msg_from_post_z(np.full(12, 0.002)))
+            if posts.wait_for(lambda m: abs(arrays_from_joint_state(m, POSTS)[0][0] - 0.002) < 1e-6, 0.1,
+                              after=n0):
+                break
+        else:
+            raise AssertionError("the shared topic was not read after ~/release:\n" + proc.log()[-2000:])
+        final = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
+        assert final["lease"] == "none" and "released" in final["last_lease_end"]
+    finally:
+        c.close()
+        assert proc.stop(signal.SIGINT) == 0, proc.log()[-2000:]

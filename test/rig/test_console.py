@@ -277,6 +277,18 @@ def test_step_needs_pause_and_runs_n_samples():
     assert ok and len(samples) == 7 and c.session.t == pytest.approx(7 * T)
 
 
+def test_ticks_take_the_commands_also_while_paused():
+    # outside lockstep the node's command readers are not in the executor's wait set (a flood
+    # would wake it per message): the ticks are the only takers, also while paused, so a
+    # command sent while paused is admitted before ~/step runs (and the queue cannot fill up)
+    for mode in ("fast", "realtime"):
+        c, _ = console(mode=mode)
+        c.pause(True)
+        takes = []
+        (c.tick_fast if mode == "fast" else c.tick_realtime)(lambda: takes.append(1), 0.01)
+        assert takes and c.session.t == 0.0, mode
+
+
 def test_bad_config_is_one_clear_error():
     with pytest.raises(ValueError, match="watchdog_action"):
         console(watchdog_action="drop")
@@ -324,3 +336,38 @@ def test_realtime_posts_never_leave_the_envelope_of_the_commands_after_a_burst(s
     z = _holder_with_a_stall(c, clock, stall_at_s)
     assert np.max(np.abs(z)) <= 0.005 + 1e-12
     assert c.shaper.samples_limited["accel"] >= 0
+
+
+# --- the command lease (rig/lease.py) -----------------------------------------------------------
+def test_lease_is_refused_while_someone_holds_the_posts_then_granted_renewed_and_lapses():
+    c, clock = console(mode="realtime", command_timeout_s=0.5, lease_s=2.0)
+    c.command_posts(A, "t", z_of(0.01), clock.now)          # A holds on the shared topic
+    ok, why = c.acquire()
+    assert not ok and A.hex() in why
+    clock.now += 0.6                                         # A silent beyond the timeout
+    ok, token = c.acquire()
+    assert ok and token == "lease_1" and c.authority.holder == b""
+    assert not c.acquire()[0]                               # one lease at a time
+    assert c.select([(G, clock.now)], "lease") == [0]       # its topic's first publisher holds
+    c.command_posts(G, "lease", z_of(0.02), clock.now)
+    clock.now += 1.9
+    c.command_posts(G, "lease", z_of(0.02), clock.now)       # renews: lasts 2 s from here
+    clock.now += 1.9
+    assert c.lease_token() == "lease_1"
+    clock.now += 0.2                                         # 2.1 s without a command: lapsed
+    assert c.lease_token() == "" and c.authority.holder == b""
+    v = c.counters()
+    assert v["lease"] == "none" and v["leases"] == 1 and "lapsed" in v["last_lease_end"]
+
+
+def test_lease_release_and_reset_end_it():
+    c, clock = console(mode="fast", lease_s=2.0)
+    assert c.release() == (False, "no lease")
+    assert c.acquire()[0]
+    ok, msg = c.release()
+    assert ok and "released" in msg and c.lease_token() == ""
+    assert c.acquire() == (True, "lease_2")
+    c.reset()
+    assert c.lease_token() == "" and "reset" in c.counters()["last_lease_end"]
+    with pytest.raises(ValueError, match="lease_s"):
+        ConsoleConfig(lease_s=0.0).check(False)
