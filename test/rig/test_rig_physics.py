@@ -78,13 +78,13 @@ def test_shake_70mm_at_1hz_keeps_every_arm_under_6_degrees(rig):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 13, the contact formulation (branch contact13): the arms stay under 6 deg (4.0-4.7), "
-    "but the hull surges 63-76 mm peak-to-peak in the steady part and creeps 30 mm, the wheels "
-    "rolling +-40 mm on their pans, so every stop station touches its stops (500-560 of 1846 "
-    "samples), with 144 x 4 and with 288 x 2 contact points alike; the stops are 21 mm away. "
-    "Free-rolling wheels pass no fore-aft force, so the vehicle's centre of mass stays put: "
-    "the axles' +-14 mm (4 deg x 3.5 mm/deg) relative to the hull move the hull by about "
-    "1 mm (1 743 of 26 743 kg), and the wheels roll about 15 mm, inside the gap"))
+    "issue 13 (docs/contact.md section 6, benchmarks/bench_fore_aft.py): the settled wheels "
+    "stand 3.5-5.4 mm forward of their pans' centres (the data sheet centres each pan under the "
+    "settled wheel), which uses up most of the 21 mm to the stops that the arms' 4.0-4.7 deg "
+    "swing leaves; after the first touch the stop impacts roll the vehicle from stop to stop "
+    "(hull 76 mm p-p, 497-562 stop samples per station). With the pans under the settled wheels "
+    "the surge is 8.3 mm and 61-92 samples touch (the settle leaves the vehicle rolling at "
+    "1.9 mm/s): the settle must end at rest fore-aft, centred on the pans"))
 def test_shake_70mm_at_1hz_stays_off_the_stops(rig):
     res, s = _run(rig, "shake_70mm_1.0hz")
     ev = contact_events(res)
