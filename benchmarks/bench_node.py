@@ -201,7 +201,10 @@ class Commander:
                 time.sleep(dt)
             elif -dt > PERIOD:
                 self.late += 1
-            self.publish_now(self.source())
+            if not self.silent:
+                self.publish_now(self.source())
+
+    silent = False          # True: the thread keeps pacing but publishes nothing
 
     def stop(self):
         self._stop.set()
@@ -507,10 +510,13 @@ def floods(window_s: float, rounds: int, logdir: Path, mode: str = "fast") -> di
             rows.append(window("non_holder_flood"))
         # the holder takes a lease (~/acquire) and commands on its own topic: the shared one,
         # where the flood goes, is not read by the node then
+        cmd.silent = True                                 # a live holder keeps its posts: the
+        time.sleep(0.8)                                   # lease comes after command_timeout_s (0.5 s)
         lease_topic = call_trigger(client, "/rig_node/acquire")
         shared = cmd.pub
         with cmd.lock:
             cmd.pub = client.node.create_publisher(cmd.msg_type, lease_topic, 10)
+        cmd.silent = False
         cmd.wait_matched()
         time.sleep(1.0)
         for _ in range(rounds):
@@ -519,6 +525,7 @@ def floods(window_s: float, rounds: int, logdir: Path, mode: str = "fast") -> di
         call_trigger(client, "/rig_node/release")
         with cmd.lock:
             cmd.pub = shared
+        cmd.wait_matched()                                # the shared topic is read again
         time.sleep(1.0)
         cmd.stop()                                        # the flood process becomes the holder
         time.sleep(1.0)

@@ -107,17 +107,28 @@ def probe(sess, console, node, zs, publish, rounds):
             sess.advance(z, 1)
         return inner[0] / n, (time.thread_time() - c0) / n
 
+    parts = {"take": 0.0, "publish": 0.0}
+
+    def timed_publish(sample):
+        t0 = time.thread_time()
+        publish(sample)
+        parts["publish"] += time.thread_time() - t0
+
     def node_loop():
-        console.on_sample = publish
+        console.on_sample = timed_publish
         sess.reset()
         console.shaper.reset()
-        inner[0] = 0.0
+        inner[0] = parts["take"] = parts["publish"] = 0.0
         c0 = time.thread_time()
         for z in zs:
             console.setpoint.hold(z, "bench")
+            t0 = time.thread_time()
             node._drain()
+            parts["take"] += time.thread_time() - t0
             console.advance()
+        split.append({k: v / n for k, v in parts.items()})
         return inner[0] / n, (time.thread_time() - c0) / n
+    split = []
 
     loops = {"bare": bare, "node": node_loop, **{k: (lambda b=b: bare(b)) for k, b in sweeps.items()}}
     for f in loops.values():
@@ -136,6 +147,12 @@ def probe(sess, console, node, zs, publish, rounds):
         out[k] = {"inside_advance_ms": 1e3 * inside, "loop_ms": 1e3 * whole}
         print(f"  {k:20s} inside RigSession.advance {1e3 * inside:.3f} ms ({inside / base:.3f}x the bare loop's), "
               f"whole loop {1e3 * whole:.3f} ms")
+    take, pub = (statistics.median(x[k] for x in split[1:]) for k in ("take", "publish"))
+    node_outside = out["node"]["loop_ms"] - out["node"]["inside_advance_ms"]
+    print(f"  node loop outside RigSession.advance {node_outside:.3f} ms: taking the three command readers "
+          f"{1e3 * take:.3f} ms, publishing /clock + 3 JointStates {1e3 * pub:.3f} ms, the rest (setpoint, shaper, "
+          f"console bookkeeping, the timers' reads) {node_outside - 1e3 * (take + pub):.3f} ms")
+    out["node_split_ms"] = {"take": 1e3 * take, "publish": 1e3 * pub}
     save("bench_node_sample_probe", {"samples": n, "rounds": rounds, "rows": {k: [list(x) for x in v] for k, v in rows.items()},
                                      "medians": out, "load_avg_start": load0, "load_avg_end": os.getloadavg()})
     sess.advance = advance
