@@ -81,8 +81,8 @@ def test_shake_70mm_at_1hz_keeps_every_arm_under_6_degrees(rig):
     "issue 13 (docs/contact.md section 6, benchmarks/bench_fore_aft.py): the vehicle creeps "
     "forward on its freely rolling wheels under the shaking (9-18 mm before its first stop "
     "contact, also with a settle that ends at rest and each pan under its settled wheel; it "
-    "follows the contact's Coulomb slope: 1.2 mm at 40 mm with a 0.05 m/s slip speed, 18 mm "
-    "with 0.5 and 5 m/s); the settled wheels also stand 3.5-5.4 mm forward of their pans. After "
+    "changes with the contact's Coulomb slope: 1.2 mm at 40 mm with a 0.05 m/s slip speed, 18 mm "
+    "with 0.5 and 5 m/s; one wheel rolled back and forth rectifies 4-7 N per cycle); the settled wheels also stand 3.5-5.4 mm forward of their pans. After "
     "the first touch the stop impacts roll the vehicle from stop to stop (hull 76 mm p-p)"))
 def test_shake_70mm_at_1hz_stays_off_the_stops(rig):
     res, s = _run(rig, "shake_70mm_1.0hz")
