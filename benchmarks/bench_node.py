@@ -356,7 +356,7 @@ def offline_rtf(sim_s: float, repeats: int) -> dict:
     from nposts_sim.rig.envelope import CommandShaper
     from nposts_sim.rig.session import RigSession
     sess = RigSession("rig_default", sample_rate_hz=RATE_HZ)
-    shaper = CommandShaper(sess.envelope, sess.sample_period, 12)
+    shaper = CommandShaper(sess.envelope, sess.sample_period, sess.n_posts)
     n = int(round(sim_s * RATE_HZ))
 
     def run(n_samples):

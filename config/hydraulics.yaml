@@ -3,6 +3,11 @@
 # actuator per wheel with a manifold-mounted two-stage servo valve). "choice" = a value picked
 # within the typical range for such rigs, reason given; "derivation" = computed from others.
 # Frequencies, bandwidth and the hydraulic substep of this set: docs/hydraulics.md.
+# derivation: the post envelope the actuator and interlock values below are sized for (the
+# reference rig's +-0.150 m, reference-rig "Posts and dishpans"); a post with another stroke
+# (rig file envelope.posts) gets half stroke, end cushions and displacement interlock moved by
+# the difference: the same margins beyond its envelope (rig/vehicle.py hydraulic_actuators)
+sized_for_stroke_m: 0.150
 station:
   # choice: the usual industrial HPU pressure for servo-hydraulic test rigs (210 bar)
   supply_pressure_Pa: 21.0e+6

@@ -52,6 +52,8 @@ pans:
   rail_offset_y_m: 0.17                   # rails at y = +-0.17 m from the pan centre line
 
 envelope:
+  # every post's limits; a rig whose posts differ (a 7-post rig's aero actuators) overrides
+  # any of them per post: `posts: {L1: {stroke_m: 0.10, speed_mps: 0.5}}` (rig/layout.py)
   # source: reference-rig "Posts and dishpans" (post envelope, lab rig safety limits)
   stroke_m: 0.150                         # +-150 mm about mid-stroke (zero command)
   speed_mps: 1.0

@@ -141,7 +141,7 @@ class RigNode(Node):
         self.create_timer(1.0 / p["marker_rate_hz"], self._publish_markers)
         Stages("rig_node").ready(
             f"mode={self.mode}, {session.sample_rate_hz} samples/s (solver step {session.dt:.4g} s), "
-            f"envelope +-{c.stroke} m, {c.speed} m/s, {c.accel} m/s^2 ({p['envelope_policy']})"
+            f"envelope {c.envelope.describe()} ({p['envelope_policy']})"
             + (f"; servo-hydraulic posts, command level {c.level}, hydraulics {c.hyd['state']}"
                if self.hydraulic else "; ideal posts"))
 

@@ -220,10 +220,10 @@ class RigConsole:
         self.post_names = list(s.post_names)
         self.arm_names = list(s.arm_names)
         self.n = n = len(self.post_names)
-        env = s.envelope
+        self.envelope = env = Envelope(*s.envelope).per_post(n)    # (n,) limits per post
         self.stroke, self.speed, self.accel = env.stroke_m, env.speed_mps, env.accel_mps2
         self.period = s.sample_period
-        self.shaper = CommandShaper(Envelope(env.stroke_m, env.speed_mps, env.accel_mps2), self.period, n)
+        self.shaper = CommandShaper(env, self.period, n)
         self.setpoint = Setpoint(n, self.period)
         self.authority = Authority(config.command_timeout_s)
         self.rejected = dict.fromkeys(REJECT_REASONS + (HYDRAULIC_REJECT_REASONS if self.hydraulic else ()), 0)
@@ -352,7 +352,9 @@ class RigConsole:
         if np.all(np.abs(z) <= self.stroke):
             return z
         if self.cfg.envelope_policy == "reject":
-            self.reject("envelope", topic, f"|z| = {np.max(np.abs(z)):.4f} m beyond stroke {self.stroke} m")
+            j = int(np.argmax(np.abs(z) - self.stroke))
+            self.reject("envelope", topic, f"|z| = {abs(z[j]):.4f} m beyond stroke {self.stroke[j]:g} m "
+                                           f"(post {self.post_names[j]})")
             return None
         self.clamped += 1
         return np.clip(z, -self.stroke, self.stroke)
@@ -412,7 +414,7 @@ class RigConsole:
         seg_speed = np.abs(np.diff(q, axis=0)) / np.diff(np.concatenate([[0.0], traj.times]))[:, None] \
             if traj.times[0] > 0.0 else np.abs(np.diff(traj.positions, axis=0)) / np.diff(traj.times)[:, None]
         over = (np.any(np.abs(traj.positions) > self.stroke)
-                or (seg_speed.size and np.max(seg_speed) > self.speed)
+                or (seg_speed.size and np.any(seg_speed > self.speed))
                 or (traj.velocities is not None and np.any(np.abs(traj.velocities) > self.speed))
                 or (traj.accelerations is not None and np.any(np.abs(traj.accelerations) > self.accel)))
         if not over:

@@ -1,6 +1,8 @@
 """The post envelope (stroke, speed, acceleration): checking commands and shaping them.
 
-* :class:`Envelope` - the limits, from ``config/rig.yaml`` (``Envelope.from_config()``).
+* :class:`Envelope` - the limits, from ``config/rig.yaml`` (``Envelope.from_config()``): each
+  a number (every post alike) or an ``(n_posts,)`` array (one per post; the rig layout's, a
+  rig file may give posts their own envelope, rig/layout.py).
 * :meth:`Envelope.check` - which posts exceed which limit, when, and by how much.
 * :class:`CommandShaper` - stateful per-post limiter for a stream of targets at a fixed
   sample period (used by the rig node). Per sample: targets clamped to the stroke; desired
@@ -70,11 +72,14 @@ class EnvelopeReport(NamedTuple):
     ok: bool
     violations: tuple       # of Violation
     peak: dict              # quantity -> (n_posts,) max |value| per post
-    limits: dict            # quantity -> limit
+    limits: dict            # quantity -> (n_posts,) limit per post
 
     def summary(self) -> str:
         if self.ok:
-            pk = ", ".join(f"{q} {self.peak[q].max():.4g}/{self.limits[q]:.4g} {_UNITS[q]}" for q in QUANTITIES)
+            def closest(q):       # the post nearest its limit
+                j = int(np.argmax(self.peak[q] / self.limits[q]))
+                return f"{self.peak[q][j]:.4g}/{self.limits[q][j]:.4g}"
+            pk = ", ".join(f"{q} {closest(q)} {_UNITS[q]}" for q in QUANTITIES)
             return f"within the envelope (peak/limit: {pk})"
         if len(self.violations) <= 3:
             return "; ".join(v.describe() for v in self.violations)
@@ -89,7 +94,8 @@ class EnvelopeReport(NamedTuple):
 
 
 class Envelope(NamedTuple):
-    """Post limits: |z| <= stroke_m about mid-stroke, |zd| <= speed_mps, |zdd| <= accel_mps2."""
+    """Post limits: |z| <= stroke_m about mid-stroke, |zd| <= speed_mps, |zdd| <= accel_mps2.
+    Each limit a number (every post) or an (n_posts,) array, post order (one per post)."""
     stroke_m: float
     speed_mps: float
     accel_mps2: float
@@ -101,10 +107,39 @@ class Envelope(NamedTuple):
 
         return rig_layout(path).envelope
 
+    def per_post(self, n: int) -> "Envelope":
+        """The limits as (n,) float arrays (a number repeated; an array checked for its length)."""
+        out = []
+        for q, v in zip(QUANTITIES, self):
+            a = np.asarray(v, dtype=float)
+            if a.ndim not in (0, 1) or (a.ndim == 1 and a.shape[0] != n):
+                raise InputError(f"envelope: {q} limit must be a number or one per post ({n}), "
+                                 f"got shape {a.shape}")
+            out.append(np.array(np.broadcast_to(a, (n,)), dtype=float))
+        return Envelope(*out)
+
+    def post(self, i: int) -> "Envelope":
+        """Post i's limits (numbers)."""
+        return Envelope(*(float(np.asarray(v, dtype=float).reshape(-1)[i] if np.ndim(v) else v)
+                          for v in self))
+
+    @property
+    def uniform(self) -> bool:
+        """Every post has the same limits."""
+        return all(np.ptp(np.asarray(v, dtype=float)) == 0.0 for v in self)
+
+    def describe(self) -> str:
+        """'stroke 0.15 m, speed 1 m/s, accel 30 m/s^2' (ranges 'lo..hi' where posts differ)."""
+        def one(v):
+            a = np.asarray(v, dtype=float)
+            return f"{a.min():g}" if np.ptp(a) == 0.0 else f"{a.min():g}..{a.max():g}"
+        return ", ".join(f"{q} {one(v)} {_UNITS[q]}" for q, v in zip(QUANTITIES, self))
+
     def check(self, z, zd, zdd, t=None, sample_period=None, rtol=1e-9,
               from_rest=None, names=None) -> EnvelopeReport:
         """Check ``(n, n_posts)`` displacement/velocity/acceleration arrays against the limits.
-        ``names``: the post labels for the report (default: the rig layout's post order).
+        ``names``: the post labels for the report (the layout's post order; default the
+        column indices).
 
         ``t`` (n,) gives the times for the report (else ``index * sample_period``, else the
         index). A sample violates a limit when ``|x| > limit * (1 + rtol)``; the default
@@ -118,7 +153,8 @@ class Envelope(NamedTuple):
         the first sample's velocity). At 205 Hz the 30 m/s^2 limit admits a first sample
         within 0.71 mm of mid-stroke moving at up to 0.146 m/s.
         """
-        names = _post_labels(names)
+        n_posts = np.shape(z)[-1] if names is None else len(names)
+        names = _post_labels(names, n_posts)
         arrs = {}
         for q, a in zip(QUANTITIES, (z, zd, zdd)):
             a = np.asarray(a, dtype=float)
@@ -136,7 +172,7 @@ class Envelope(NamedTuple):
                 raise InputError(f"envelope check: t has {tt.shape[0]} samples, z has {n}")
         else:
             tt = np.arange(n) * (sample_period if sample_period is not None else 1.0)
-        limits = dict(zip(QUANTITIES, (self.stroke_m, self.speed_mps, self.accel_mps2)))
+        limits = dict(zip(QUANTITIES, self.per_post(len(names))))   # (n_posts,) each
         viol, peak = [], {}
         for q in QUANTITIES:
             a = arrs[q]
@@ -150,9 +186,10 @@ class Envelope(NamedTuple):
             for j in np.nonzero(over.any(axis=0))[0]:
                 idx = np.nonzero(over[:, j])[0]
                 w = int(np.argmax(mag[:, j]))
-                viol.append(Violation(names[j], int(j), q, limits[q], int(idx.size), int(idx[0]),
+                lim = float(limits[q][j])
+                viol.append(Violation(names[j], int(j), q, lim, int(idx.size), int(idx[0]),
                                       float(tt[idx[0]]), w, float(tt[w]), float(a[w, j]),
-                                      float(mag[w, j] - limits[q])))
+                                      float(mag[w, j] - lim)))
         if from_rest is not None and n:
             viol += self._start_violations(arrs["stroke"][0], arrs["speed"][0], float(tt[0]),
                                            float(from_rest), limits, rtol, names)
@@ -167,9 +204,9 @@ class Envelope(NamedTuple):
         out = []
         for q in ("speed", "accel"):
             for j in np.nonzero(np.abs(need[q]) > limits[q] * (1.0 + rtol))[0]:
-                v = float(need[q][j])
-                out.append(Violation(names[j], int(j), q, limits[q], 1, 0, t0, 0, t0, v,
-                                     abs(v) - limits[q], True))
+                v, lim = float(need[q][j]), float(limits[q][j])
+                out.append(Violation(names[j], int(j), q, lim, 1, 0, t0, 0, t0, v,
+                                     abs(v) - lim, True))
         return out
 
     def clamp(self, z, sample_period, names=None):
@@ -177,12 +214,12 @@ class Envelope(NamedTuple):
         (:class:`CommandShaper`, as the rig node shapes its commands). Returns
         ``(z, zd, zdd, note)``: the shaped samples, their speed and acceleration per sample,
         and a one-line note of what was changed (posts, samples, largest deviation; ``names``:
-        the post labels, default the rig layout's)."""
+        the post labels, default the column indices)."""
         z = np.asarray(z, dtype=float)
         sh = CommandShaper(self, sample_period, n=z.shape[1])
         zs, zd, zdd = sh.shape(z)
         dev = np.abs(zs - z)
-        names = _post_labels(names)
+        names = _post_labels(names, z.shape[1])
         posts = [names[j] for j in np.nonzero(sh.limited_count)[0]]
         j = int(np.argmax(dev.max(axis=0)))
         k = int(np.argmax(dev[:, j]))
@@ -193,11 +230,13 @@ class Envelope(NamedTuple):
         return zs, zd, zdd, note
 
 
-def _post_labels(names):
-    if names is not None:
-        return tuple(names)
-    from nposts_sim.rig.layout import rig_layout
-    return rig_layout().post_order
+def _post_labels(names, n):
+    """The post labels of a report: ``names`` (the layout's post order), else the indices."""
+    if names is None:
+        return tuple(str(j) for j in range(n))
+    if len(names) != n:
+        raise InputError(f"envelope check: {len(names)} post names for {n} posts")
+    return tuple(names)
 
 
 def load_envelope(path=None) -> Envelope:
@@ -227,11 +266,17 @@ class CommandShaper:
     def __init__(self, envelope: Envelope, dt: float, n: int | None = None, z0=None, v0=None):
         if not (dt > 0 and math.isfinite(dt)):
             raise InputError(f"CommandShaper: dt must be a positive finite period (s), got {dt!r}")
-        self.envelope = Envelope(*envelope)
         self.dt = float(dt)
-        self.n = int(n) if n is not None else len(_post_labels(None))
-        self._q = self.envelope.accel_mps2 * self.dt            # velocity quantum a dt
-        self._h = self.envelope.accel_mps2 * self.dt * self.dt  # distance unit a dt^2
+        if n is None:                    # the posts of a per-post envelope
+            sizes = {np.size(v) for v in envelope if np.ndim(v)}
+            if len(sizes) != 1:
+                raise InputError("CommandShaper: give the number of posts n (the envelope's "
+                                 "limits are numbers)")
+            n = sizes.pop()
+        self.n = int(n)
+        self.envelope = Envelope(*envelope).per_post(self.n)    # (n,) limits per post
+        self._q = self.envelope.accel_mps2 * self.dt            # velocity quantum a dt (n,)
+        self._h = self.envelope.accel_mps2 * self.dt * self.dt  # distance unit a dt^2 (n,)
         self.z = np.zeros(self.n)
         self.v = np.zeros(self.n)
         self.a = np.zeros(self.n)
@@ -282,7 +327,7 @@ class CommandShaper:
             lo, hi, on = bounds[0], bounds[1], True
         flags = _shape_step(self._tgt, self.z, self.v, self.a, self._tc_prev, self._mask, self._mask2,
                             self._speed, self._accel, lo, hi, on, self.envelope.stroke_m, self.envelope.speed_mps, self._q,
-                            self._h, self.dt, self._LAND_TOL, self._BIND_RTOL)
+                            self._h, self.dt, self._LAND_TOL, self._BIND_RTOL)   # limits (n,) per post
         self.clamped_count += self._mask
         self.limited_count += self._mask2
         self.speed_limited_count += self._speed
@@ -324,11 +369,13 @@ def _brake(dist, q, h):
 
 @njit(**JIT)
 def _shape_step(tgt, z, v, a, tc_prev, clamped, limited, speed_lim, accel_lim, b_lo, b_hi, bounded,
-                S, V, q, h, dt, land_tol, bind_rtol):
+                stroke, speed, qs, hs, dt, land_tol, bind_rtol):
     """One sample of CommandShaper for every post, in place (z, v, a, tc_prev; the per-post
-    flags); returns the sample's bits: 1 clamped, 2 limited, 4 speed-, 8 accel-limited."""
+    flags); returns the sample's bits: 1 clamped, 2 limited, 4 speed-, 8 accel-limited.
+    stroke, speed, qs = accel dt, hs = accel dt^2: (n,) per post."""
     bits = 0
     for i in range(tgt.size):
+        S, V, q, h = stroke[i], speed[i], qs[i], hs[i]
         tc = min(max(tgt[i], -S), S)             # stroke clamp of the target
         clamped[i] = tc != tgt[i]
         # feed-forward (tc_k - tc_{k-1})/dt and relative braking on the lag tc_{k-1} - z_{k-1}

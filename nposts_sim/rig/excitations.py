@@ -296,8 +296,7 @@ def check_in_envelope(spec: RunSpec, layout=None) -> None:
                              names=lay.post_order)
     if not rep.ok:
         raise InputError(f"run {spec.name!r} exceeds the post envelope of {Path(lay.source).name} "
-                         f"(stroke {lay.envelope.stroke_m:g} m, speed {lay.envelope.speed_mps:g} m/s, "
-                         f"accel {lay.envelope.accel_mps2:g} m/s^2): {rep.summary()}")
+                         f"({lay.envelope.describe()}): {rep.summary()}")
 
 
 def sample_times(spec: RunSpec, rate_hz: float | None = None) -> np.ndarray:

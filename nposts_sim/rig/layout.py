@@ -70,7 +70,8 @@ class RigLayout(NamedTuple):
     pan_z: float                # m, the wheels' static contact point (plate top, undeflected)
     pan_kind: tuple             # (n_posts,) 'stops' | 'flat'
     pan: MappingProxyType       # core.contact.PanGeometry fields (m): every post's dishpan
-    envelope: Envelope          # post limits, the same for every post (config/rig.yaml envelope)
+    envelope: Envelope          # post limits, (n_posts,) arrays: the rig file's `envelope` for
+                                #   every post, `envelope.posts.<label>` overriding a post's
     suspension: tuple = ()      # (n_posts,) "trailing_arm" | "strut" (() : trailing arms)
 
     @property
@@ -166,10 +167,7 @@ def _read(path: str) -> RigLayout:
         pans.fail("kinds", f"expected {n} entries (one per station) each 'stops' or 'flat', got {kinds!r}")
     pan = MappingProxyType({f: pans.number(k, positive=True) for f, k in PAN_KEYS})
     pans.done()
-    env = r.mapping("envelope")
-    envelope = Envelope(env.number("stroke_m", positive=True), env.number("speed_mps", positive=True),
-                        env.number("accel_mps2", positive=True))
-    env.done()
+    envelope = _envelope(r.mapping("envelope"), want)
     r.done()
     # data sheet "Posts and dishpans": each pan centred under its wheel's static contact
     # point: the trailing arm at rest puts the axle L cos(rest) behind and L sin(rest) below
@@ -187,6 +185,27 @@ def _read(path: str) -> RigLayout:
         pan_x=_frozen(pan_x * 2), pan_y=_frozen([pivot_y[0]] * n + [pivot_y[1]] * n), pan_z=pan_z,
         pan_kind=tuple(kinds) * 2, pan=pan, envelope=envelope,
         suspension=("strut" if given == "wheel" else "trailing_arm",) * (2 * n))
+
+
+ENVELOPE_KEYS = ("stroke_m", "speed_mps", "accel_mps2")     # Envelope's fields, in order
+
+
+def _envelope(env, labels) -> Envelope:
+    """The ``envelope`` section: limits for every post, optionally ``posts: {L1: {stroke_m:
+    ...}, ...}`` overriding any of them for the posts named -> Envelope of (n_posts,) arrays."""
+    base = [env.number(k, positive=True) for k in ENVELOPE_KEYS]
+    per = np.array([base] * len(labels)).T              # (3, n_posts)
+    posts = env.mapping("posts", {})
+    for label in list(posts.data):
+        if label not in labels:
+            posts.fail(label, f"no such post (posts: {', '.join(labels)})")
+        one = posts.mapping(label)
+        for q, k in enumerate(ENVELOPE_KEYS):
+            per[q, labels.index(label)] = one.number(k, base[q], positive=True)
+        one.done()
+    posts.done()
+    env.done()
+    return Envelope(*(_frozen(a) for a in per))
 
 
 @functools.lru_cache(maxsize=8)

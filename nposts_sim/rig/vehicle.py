@@ -202,7 +202,7 @@ def expand_rig(section, source=None):
                         "max_speed": 20.0, "max_spin": 500.0}}
     if posts == "hydraulic":
         # servo-hydraulic posts, every value from config/hydraulics.yaml (scene/hydraulics.py)
-        scene["hydraulics"] = {"actuators": [{"body": n} for n in lay.post_joints]}
+        scene["hydraulics"] = {"actuators": hydraulic_actuators(lay)}
     if masters:
         scene["contact"] = {
             "search": search, "masters": masters, "slaves": slaves,
@@ -297,3 +297,25 @@ def post_names(layout=None):
 def arm_names(layout=None):
     """The road arms' joint names of ``layout`` (default the default rig's): road_arm_L1 ..."""
     return list((rig_layout() if layout is None else layout).arm_joints)
+
+
+SIZED_KEYS = (("actuator", "half_stroke_m"), ("actuator", "cushion_start_m"),
+              ("interlocks", "displacement_limit_m"))   # follow a post's stroke (hydraulics.yaml)
+
+
+def hydraulic_actuators(lay) -> list:
+    """The `hydraulics.actuators` entries, one per post, post order. A post whose stroke
+    differs from the one config/hydraulics.yaml's actuator is sized for (``sized_for_stroke_m``)
+    gets that file's half stroke, end-cushion start and displacement interlock moved by the
+    difference: the same margins beyond its envelope. Posts of that stroke take the file's."""
+    from nposts_sim.scene.hydraulics import defaults
+    d = defaults()
+    s0 = float(d["sized_for_stroke_m"])
+    out = []
+    for name, stroke in zip(lay.post_joints, lay.envelope.stroke_m.tolist()):
+        a = {"body": name}
+        if stroke != s0:
+            for grp, key in SIZED_KEYS:
+                a.setdefault(grp, {})[key] = float(d[grp][key]) + (stroke - s0)
+        out.append(a)
+    return out

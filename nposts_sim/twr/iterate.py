@@ -112,23 +112,24 @@ class TWRResult:
 
 def limit_drive(u, envelope, fs, margin, posts=None):
     """(u scaled, scale, reason or ''): the whole drive scaled so stroke, speed and
-    acceleration stay within margin x the envelope's limits, the move from the settled
-    state (rest at mid-stroke, a sample before the drive) to the first sample included.
-    ``posts``: the columns' labels for the reason (default the default rig's)."""
+    acceleration stay within margin x the envelope's limits (per post), the move from the
+    settled state (rest at mid-stroke, a sample before the drive) to the first sample
+    included. ``posts``: the columns' labels for the reason (default their indices)."""
     if envelope is None:
         return u, 1.0, ""
+    env = envelope.per_post(u.shape[1])
     zd, zdd = derivatives(np.vstack([np.zeros((1, u.shape[1])), u]), fs)
     worst, why = 1.0, ""
-    for q, a, lim, unit in (("stroke", u, envelope.stroke_m, "m"), ("speed", zd, envelope.speed_mps, "m/s"),
-                            ("acceleration", zdd, envelope.accel_mps2, "m/s^2")):
+    for q, a, lim, unit in (("stroke", u, env.stroke_m, "m"), ("speed", zd, env.speed_mps, "m/s"),
+                            ("acceleration", zdd, env.accel_mps2, "m/s^2")):
         pk = np.abs(a).max(axis=0)
-        j = int(np.argmax(pk))
-        f = margin * lim / pk[j] if pk[j] > 0 else np.inf
+        with np.errstate(divide="ignore"):
+            room = np.where(pk > 0, lim / np.where(pk > 0, pk, 1.0), np.inf)   # limit / peak per post
+        j = int(np.argmin(room))
+        f = margin * lim[j] / pk[j] if pk[j] > 0 else np.inf
         if f < worst:
-            if posts is None:
-                from nposts_sim.rig.layout import rig_layout
-                posts = rig_layout().post_order
-            worst, why = f, f"post {posts[j]} {q} {pk[j]:.4g} {unit} > {margin:g} x limit {lim:g} {unit}"
+            label = posts[j] if posts is not None else str(j)
+            worst, why = f, f"post {label} {q} {pk[j]:.4g} {unit} > {margin:g} x limit {lim[j]:g} {unit}"
     return (u * worst, worst, why) if worst < 1.0 else (u, 1.0, "")
 
 
