@@ -97,7 +97,8 @@ def _one(task):
             print(f"  {label:36s} {run:20s} UNSTABLE: {exc}", flush=True)
         else:
             b = res.body_names
-            stops = int(np.sum(res.contacts[:, :12, 1] > 0)) if res.contacts.shape[1] else 0
+            n_posts = sess.n_posts          # the first contact rows: the wheels on their pans
+            stops = int(np.sum(res.contacts[:, :n_posts, 1] > 0)) if res.contacts.shape[1] else 0
             r = {"t": res.t, "theta": sess.series(res)[..., 0],
                  "surge": res.x[:, b.index("hull"), 0], "stop_samples": stops,
                  "wall": res.wall_time_s, "steps": res.steps, "dt": sess.dt,

@@ -27,7 +27,9 @@ import time
 
 from _util import save, step_cost_us
 
-SAMPLE = 1.0 / 205.0
+from nposts_sim.rig.layout import rig_layout
+
+SAMPLE = 1.0 / rig_layout().sample_rate_hz     # the reference rig's sample period
 
 
 def variants():

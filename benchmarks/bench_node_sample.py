@@ -104,7 +104,8 @@ def main():
         time.sleep(1.0)
         sess, console = node.session, node.console
         n = a.samples
-        zs = [np.full(12, 0.01 * math.sin(2 * math.pi * 1.5 * k / 205.0)) for k in range(n)]
+        zs = [np.full(sess.n_posts, 0.01 * math.sin(2 * math.pi * 1.5 * k / sess.sample_rate_hz))
+              for k in range(n)]
         current, legacy = console.on_sample, legacy_publish(node)
 
         threads = {}                                       # loop -> [this thread's CPU per sample]

@@ -15,6 +15,12 @@ import numpy as np
 
 from _util import OUT, save, step_cost_us
 
+
+def _layout(scene="rig_default"):
+    """The rig layout of a scene (posts, sample rate): rig/files.py."""
+    from nposts_sim.rig.files import layout_of_scene
+    return layout_of_scene(scene)
+
 # (points around, points across) per wheel: 72 .. 98 304 points
 POINT_GRIDS = ((36, 2), (72, 3), (96, 6), (192, 12), (384, 24), (768, 48), (1536, 64))
 
@@ -32,7 +38,8 @@ def points_per_wheel(res):
                                                   "contact_points_around": n_around,
                                                   "contact_points_across": n_across}})
         t0 = time.perf_counter()
-        sim = Simulator(spec, external_drive=lambda t: np.zeros((len(t), 12, 3)))
+        n_posts = _layout(spec).n_posts
+        sim = Simulator(spec, external_drive=lambda t: np.zeros((len(t), n_posts, 3)))
         build = time.perf_counter() - t0
         sim.run(0.3, output_rate=10.0)
         n_steps = max(50, int(2e5 // (n_around * n_across)))
@@ -96,7 +103,7 @@ def bodies(res):
     print("cost per step against the number of bodies (bolted vehicles, no contact)")
     n_steps = 5000
     for n in (1, 2, 4, 8):
-        sim = Simulator(vehicles(n), external_drive=lambda t, n=n: np.zeros((len(t), 12 * n, 3)))
+        sim = Simulator(vehicles(n), external_drive=lambda t, n=n: np.zeros((len(t), _layout("rig_bolted").n_posts * n, 3)))
         m = sim.model
         us, _ = step_cost_us(sim, n_steps, repeats=5)
         res["bodies"].append({"vehicles": n, "bodies": len(m.mass), "us_per_step": us,
@@ -108,10 +115,11 @@ def bodies(res):
 def duration(res):
     from nposts_sim.simulator import Simulator
     print("cost per step against simulated duration (1 bolted vehicle)")
-    sim = Simulator("rig_bolted", external_drive=lambda t: np.zeros((len(t), 12, 3)))
+    lay = _layout("rig_bolted")
+    sim = Simulator("rig_bolted", external_drive=lambda t: np.zeros((len(t), lay.n_posts, 3)))
     for dur in (1.0, 10.0, 60.0):
         t0 = time.perf_counter()
-        r = sim.run(dur, output_rate=205.0)
+        r = sim.run(dur, output_rate=lay.sample_rate_hz)
         w = time.perf_counter() - t0
         res["duration"].append({"sim_s": dur, "us_per_step": w / r.steps * 1e6, "rtf": dur / w})
         print(f"  {dur:5.0f} s simulated: {w / r.steps * 1e6:6.2f} us/step (RTF {dur / w:.1f}), "

@@ -21,11 +21,6 @@ from nposts_sim.errors import InputError
 
 
 
-def _layout():
-    from nposts_sim.rig.layout import rig_layout
-    return rig_layout()
-
-
 def _figure(figsize):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -35,9 +30,9 @@ def _figure(figsize):
     return fig
 
 
-def _arr(name, a, n=None, layout=None):
+def _arr(name, a, n, layout):
     a = np.asarray(a, dtype=float)
-    m = (_layout() if layout is None else layout).n_posts
+    m = layout.n_posts
     if a.ndim != 2 or a.shape[1] != m or (n is not None and a.shape[0] != n):
         want = f"({n}, {m})" if n is not None else f"(n, {m})"
         raise InputError(f"plot: {name} must have shape {want}, got {a.shape}")
@@ -54,8 +49,7 @@ def _save(fig, path_png):
     return path
 
 
-def _finish_arm_axes(axes, t, layout=None):
-    lay = _layout() if layout is None else layout
+def _finish_arm_axes(axes, t, lay):
     strut = lay.is_strut
     for j, ax in enumerate(axes):
         ax.set_title(f"{'strut' if strut[j] else 'road arm'} {lay.post_order[j]}", fontsize=9,
@@ -72,16 +66,16 @@ def _finish_arm_axes(axes, t, layout=None):
         axes[0].set_xlim(float(t[0]), float(t[-1]))
 
 
-def plot_run(path_png, t, post_z, theta_rad, title, rest_rad=None, figsize=(12.0, 15.0),
-             layout=None) -> Path:
+def plot_run(path_png, t, post_z, theta_rad, title, *, layout, rest_rad=None,
+             figsize=(12.0, 15.0)) -> Path:
     """Input motion (mm) and the road-arm angles (deg; a strut station's travel, given in m,
     in mm) against time, written to a PNG.
 
     ``t`` (n,) s, ``post_z`` (n, n_posts) m, ``theta_rad`` (n, n_posts) rad. ``rest_rad``:
     scalar or (n_posts,) rest angle(s) to mark; default ``theta_rad[0]``. ``layout``: the rig
-    (default config/rig.yaml's).
+    (RigLayout: posts, stations, each station's suspension coordinate).
     """
-    lay = _layout() if layout is None else layout
+    lay = layout
     n, ns = lay.n_posts, lay.stations_per_side
     t = np.asarray(t, dtype=float).reshape(-1)
     z = _arr("post_z", post_z, t.size, lay)
@@ -115,18 +109,19 @@ def plot_run(path_png, t, post_z, theta_rad, title, rest_rad=None, figsize=(12.0
     return _save(fig, path_png)
 
 
-def plot_compare(path_png, t, measured, simulated, title, t_sim=None, labels=("experiment", "simulation"),
-                 figsize=(12.0, 13.0)) -> Path:
-    """Measured vs simulated road-arm angle (deg) per arm, one row per station (L left, R right).
+def plot_compare(path_png, t, measured, simulated, title, *, layout, t_sim=None,
+                 labels=("experiment", "simulation"), figsize=(12.0, 13.0)) -> Path:
+    """Measured vs simulated suspension coordinate per station, one row per station (L left,
+    R right): road-arm angles in deg, a strut's travel in mm.
 
-    ``measured`` (n, n_posts) rad on ``t`` (n,) s; ``simulated`` (m, n_posts) rad on ``t_sim``
-    (default ``t``).
+    ``measured`` (n, n_posts) SI (rad; m for a strut) on ``t`` (n,) s; ``simulated``
+    (m, n_posts) on ``t_sim`` (default ``t``); ``layout``: the rig (RigLayout).
     """
-    lay = _layout()
+    lay = layout
     t = np.asarray(t, dtype=float).reshape(-1)
     ts = t if t_sim is None else np.asarray(t_sim, dtype=float).reshape(-1)
-    me = np.degrees(_arr("measured", measured, t.size))
-    si = np.degrees(_arr("simulated", simulated, ts.size))
+    me = lay.display(_arr("measured", measured, t.size, lay))[0]
+    si = lay.display(_arr("simulated", simulated, ts.size, lay))[0]
     fig = _figure(figsize)
     gs = fig.add_gridspec(lay.stations_per_side, 2)
     first = fig.add_subplot(gs[int(lay.station[0]), int(lay.side[0])])
@@ -138,7 +133,7 @@ def plot_compare(path_png, t, measured, simulated, title, t_sim=None, labels=("e
         ax.plot(ts, si[:, j], color="C3", lw=1.0, ls="--", label=labels[1])
         if j == 0:
             ax.legend(fontsize=8, loc="upper right", frameon=False)
-    _finish_arm_axes(axes, t if t.size else ts)
+    _finish_arm_axes(axes, t if t.size else ts, lay)
     fig.suptitle(title)
     return _save(fig, path_png)
 

@@ -29,14 +29,6 @@ def _names(layout=None):
             "ARM_CHANNELS": lay.arm_joints, "CHANNELS": lay.post_joints + lay.arm_joints}
 
 
-def __getattr__(name):
-    """POSTS (post labels), POST_CHANNELS, ARM_CHANNELS, CHANNELS: the rig layout's, when read."""
-    names = _names()
-    if name in names:
-        return names[name]
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
 def channel_unit(name: str) -> str:
     return "m" if name.startswith("post_") else "rad"
 

@@ -4,11 +4,13 @@ import pytest
 
 from nposts_sim.errors import InputError
 from nposts_sim.io.csv_io import write_arms_csv, write_table_csv
-from nposts_sim.twr.plant import ARM_CHANNELS, POST_CHANNELS, parse_channels
+from nposts_sim.rig.layout import rig_layout
+from nposts_sim.twr.plant import parse_channels
 from nposts_sim.twr.target import load_target, window_record
 
 from pathlib import Path
 BAG = Path(__file__).resolve().parents[2] / "bags" / "shake_70mm_1.0hz"
+ARM_CHANNELS, POST_CHANNELS = rig_layout().arm_joints, rig_layout().post_joints   # the bag's rig
 
 
 def test_channel_lists():
