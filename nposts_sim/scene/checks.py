@@ -8,6 +8,10 @@ from nposts_sim.limits import MAX_ABS_NUMBER
 
 from .errors import SceneError
 
+MAX_COORD = 1e6     # m: a scene larger than 1000 km is an input error, not a model
+MAX_SPEED = 1e4     # m/s
+MAX_SPIN = 1e5      # rad/s
+
 _FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 

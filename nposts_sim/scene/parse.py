@@ -7,18 +7,14 @@ import numpy as np
 
 from nposts_sim.core.effects import EFFECTS as EFFECT_TABLE
 
-from .beams import expand_beams, thick_beam, thin_beam
-from .bricks import brick, expand_blocks
-from .checks import Reader, body_ref
+from .beams import expand_beams
+from .bricks import expand_blocks
+from .checks import MAX_COORD, MAX_SPEED, MAX_SPIN, Reader, body_ref
+from .elements import BY_TYPE, ELEMENT_TYPES, KINDS
 from .errors import SceneError
 
 JOINT_TYPES = ("spherical", "revolute", "cylindrical", "prismatic", "fixed", "point_on_line")
-ELEMENT_TYPES = ("truss", "rotational_spring", "linear_spring", "thick_beam", "thin_beam",
-                 "brick")
 MOTION_TYPES = ("fixed", "harmonic", "ramp", "table", "external")
-MAX_COORD = 1e6     # m: a scene larger than 1000 km is an input error, not a model
-MAX_SPEED = 1e4     # m/s
-MAX_SPIN = 1e5      # rad/s
 STANDARD_GRAVITY = 9.81   # m/s^2, the default gravity (down, -z)
 MAX_INERTIA_SCALING = 1e4   # inertia_scaling factor cap: the dt gain saturates near 100 (the
                             # mass's own mobility 1/m then dominates); larger is a typo
@@ -64,24 +60,6 @@ def _inertia(r, key):
     if p[0] + p[1] < p[2] * (1 - 1e-9):
         r.fail(key, "principal moments violate the triangle inequality (not a physical body)")
     return I
-
-
-def _table(r, key, xname, yname, *, nonneg_x=False, monotone_y=False):
-    t = r.mapping(key)
-    x = t.array(xname, min_len=2)
-    y = t.array(yname, min_len=2)
-    scale = t.number("scale", 1.0, positive=True)
-    t.done()
-    if x.shape != y.shape:
-        t.fail(yname, f"has {len(y)} values but {xname} has {len(x)}")
-    if np.any(np.diff(x) <= 0):
-        i = int(np.argmax(np.diff(x) <= 0))
-        t.fail(xname, f"must be strictly increasing (entry {i + 1} = {x[i + 1]:g} after {x[i]:g})")
-    if nonneg_x and x[0] != 0.0:
-        t.fail(xname, "must start at 0 (the table is mirrored as an odd function)")
-    if monotone_y and (y[0] != 0.0 or np.any(np.diff(y) < 0)):
-        t.fail(yname, "must start at 0 and be non-decreasing (a damping curve dissipates)")
-    return x, y * scale
 
 
 def _body(r, i):
@@ -146,96 +124,9 @@ def _joint(r, bodies):
     return j
 
 
-def _truss(r, e, bodies):
-    for k in ("body1", "body2"):
-        e[k] = body_ref(r, k, bodies)
-    e["point1"] = r.array("point1", (3,), limit=MAX_COORD)
-    e["point2"] = r.array("point2", (3,), limit=MAX_COORD)
-    e["stiffness"] = r.number("stiffness", nonneg=True)
-    e["damping"] = r.number("damping", 0.0, nonneg=True)
-    e["length"] = r.number("length", None, nonneg=True) if r.has("length") else None
-    r.raw("length", None)
-    e["tension_only"] = r.boolean("tension_only", False)
-    return e
-
-
-def _rotational(r, e, bodies):
-    for k in ("body1", "body2"):
-        e[k] = body_ref(r, k, bodies)
-    e["axis"] = r.array("axis", (3,), unit=True)
-    e["angle"] = r.number("angle", 0.0)
-    e["reference"] = r.array("reference", (3,), default=None)
-    if r.has("torque") and r.has("stiffness"):
-        r.fail("stiffness", "give either a torque table or a linear stiffness, not both")
-    if r.has("torque"):
-        e["torque"] = _table(r, "torque", "angle", "torque")
-    else:
-        k = r.number("stiffness", 0.0, nonneg=True)
-        th_free = r.number("free_angle", 0.0)
-        e["torque"] = (np.array([th_free - 1.0, th_free + 1.0]), np.array([k, -k]))
-    e["damping"] = _damping(r, "rate", "moment")
-    e["damping_mode"] = r.string("damping_mode", "explicit", choices=("explicit", "implicit"))
-    f = r.mapping("friction", None)
-    if f is not None:
-        e["friction"] = {"moment": f.number("moment", positive=True),
-                         "stiffness": f.number("stiffness", positive=True),
-                         "slip_rate": f.number("slip_rate", 0.01, positive=True)}
-        f.done()
-    else:
-        e["friction"] = None
-    e["stops"] = _stops(r)
-    return e
-
-
-def _stops(r):
-    """Optional `stops: {lower, upper, stiffness, damping}` (rotational: rad, linear: m)."""
-    s = r.mapping("stops", None)
-    if s is None:
-        return None
-    out = {"lower": s.number("lower", -np.inf), "upper": s.number("upper", np.inf),
-           "stiffness": s.number("stiffness", positive=True),
-           "damping": s.number("damping", 0.0, nonneg=True)}
-    s.done()
-    if out["lower"] >= out["upper"]:
-        s.fail("upper", "upper stop must be above the lower stop")
-    return out
-
-
-def _damping(r, xname, yname):
-    """`damping:` a table {xname, yname} (odd, from 0) or one coefficient (default 0)."""
-    if isinstance(r.data.get("damping"), dict):
-        return _table(r, "damping", xname, yname, nonneg_x=True, monotone_y=True)
-    c = r.number("damping", 0.0, nonneg=True)
-    return np.array([0.0, 1.0]), np.array([0.0, c])
-
-
-def _linear(r, e, bodies):
-    """linear_spring: travel s = (p2 - p1) . axis (axis fixed in body1, world at the initial
-    configuration), tabulated force F(s) (N, positive pushes s up) or a linear stiffness about
-    free_length, damping table {rate (m/s), force (N)} or a coefficient, stops on s (m)."""
-    for k in ("body1", "body2"):
-        e[k] = body_ref(r, k, bodies)
-    e["point1"] = r.array("point1", (3,), limit=MAX_COORD)
-    e["point2"] = r.array("point2", (3,), limit=MAX_COORD)
-    e["axis"] = r.array("axis", (3,), unit=True)
-    if r.has("force") and r.has("stiffness"):
-        r.fail("stiffness", "give either a force table or a linear stiffness, not both")
-    if r.has("force"):
-        e["force"] = _table(r, "force", "travel", "force")
-    else:
-        k = r.number("stiffness", 0.0, nonneg=True)
-        s_free = r.number("free_length", 0.0)
-        e["force"] = (np.array([s_free - 1.0, s_free + 1.0]), np.array([k, -k]))
-    e["damping"] = _damping(r, "rate", "force")
-    e["stops"] = _stops(r)
-    return e
-
-
 def _element(r, bodies):
     e = {"name": r.string("name"), "type": r.string("type", choices=ELEMENT_TYPES)}
-    {"truss": _truss, "rotational_spring": _rotational, "linear_spring": _linear,
-     "thick_beam": thick_beam,
-     "thin_beam": thin_beam, "brick": brick}[e["type"]](r, e, bodies)
+    BY_TYPE[e["type"]].parse(r, e, bodies)     # scene/elements.py: one module per element
     r.done()
     return e
 
@@ -353,25 +244,12 @@ def _present_effects(scene):
         eff += ["contact", "contact_friction"]
     if scene.get("hydraulics"):
         eff.append("hydraulics")
-    for kind, name in (("truss", "trusses"), ("linear_spring", "linear_springs"),
-                       ("thick_beam", "thick_beams"),
-                       ("thin_beam", "thin_beams"), ("brick", "bricks")):
-        if any(e["type"] == kind for e in scene["elements"]):
-            eff.append(name)
+    for kind in KINDS:                          # scene/elements.py
+        elems = [e for e in scene["elements"] if e["type"] == kind.type]
+        if elems:
+            eff += [kind.effect] + kind.implies(elems)
     if scene["loads"]:
         eff.append("loads")
-    if any(e["type"] == "linear_spring" and np.any(e["damping"][1] != 0)
-           for e in scene["elements"]):
-        eff.append("damping")
-    rs = [e for e in scene["elements"] if e["type"] == "rotational_spring"]
-    if rs:
-        eff.append("rotational_springs")
-        if any(np.any(e["damping"][1] != 0) for e in rs):
-            eff.append("damping")
-        if any(e["friction"] for e in rs):
-            eff.append("friction")
-        if any(e["stops"] for e in rs):
-            eff.append("stops")
     return [e for e in EFFECTS if e in eff]
 
 
