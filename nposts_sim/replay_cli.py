@@ -160,6 +160,8 @@ def replay(bag, scene=None, drive="commands", mapping=None, run=None, session=No
         scene = scene if isinstance(scene, dict) and scene.get("_parsed") else \
             load_scene(scene or DEFAULT_SCENE)
     lay = session.layout if session is not None else scene_layout(scene)
+    from nposts_sim.compare.metrics import require_arms
+    require_arms(lay)                       # before reading the bag and simulating
     rate_hz = lay.sample_rate_hz if rate_hz is None else rate_hz
     rec = read_rig_bag(bag, mapping, layout=lay)
     notes = list(rec.warnings)

@@ -58,10 +58,22 @@ __all__ = [
 
 
 def _layout(layout=None):
-    if layout is not None:
-        return layout
-    from nposts_sim.rig.layout import rig_layout
-    return rig_layout()
+    if layout is None:
+        from nposts_sim.rig.layout import rig_layout
+        layout = rig_layout()
+    require_arms(layout)
+    return layout
+
+
+def require_arms(layout) -> None:
+    """InputError unless every station of ``layout`` is a trailing arm: the metrics are
+    road-arm angles in degrees; a strut's travel (m) is not compared yet (issue 14)."""
+    strut = layout.is_strut
+    if strut.any():
+        names = [p for p, s in zip(layout.post_order, strut) if s]
+        raise InputError(f"the comparison (replay, comparator) is of road-arm angles only: stations "
+                         f"{', '.join(names)} of this vehicle are struts (travel in m), which it "
+                         "does not compare yet")
 
 
 def arm_labels() -> tuple:
