@@ -160,8 +160,8 @@ def replay(bag, scene=None, drive="commands", mapping=None, run=None, session=No
         scene = scene if isinstance(scene, dict) and scene.get("_parsed") else \
             load_scene(scene or DEFAULT_SCENE)
     lay = session.layout if session is not None else scene_layout(scene)
-    from nposts_sim.compare.metrics import require_arms
-    require_arms(lay)                       # before reading the bag and simulating
+    from nposts_sim.compare.metrics import comparison_unit
+    comparison_unit(lay)                    # a vehicle it cannot compare: before simulating
     rate_hz = lay.sample_rate_hz if rate_hz is None else rate_hz
     rec = read_rig_bag(bag, mapping, layout=lay)
     notes = list(rec.warnings)
@@ -225,10 +225,10 @@ def replay(bag, scene=None, drive="commands", mapping=None, run=None, session=No
 
 def print_overall(report, meta, out=None):
     out = out or sys.stdout
-    from nposts_sim.compare.metrics import METRIC_KEYS
+    from nposts_sim.compare.metrics import metric_keys
     print(f"replay of {meta['bag']} on {meta['scene']} (drive: {meta['drive']}, "
           f"excitation from {meta['excitation from']}), RTF {meta['RTF']}", file=out)
-    for k in METRIC_KEYS:
+    for k in metric_keys(report["analysis"].get("unit", "deg")):
         v = report["overall"][k]
         print(f"  {k:>26}: {v:.4f}" if v is not None and math.isfinite(v)
               else f"  {k:>26}: n/a", file=out)

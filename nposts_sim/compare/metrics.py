@@ -1,6 +1,9 @@
 """Measured vs simulated road-arm angles: the paper's comparison metrics (pure numpy).
 
-Inputs are road-arm angles in rad, arrays ``(n, n_posts)`` in the rig's post order
+Inputs are each station's suspension coordinate in SI: road-arm angles in rad (results in
+deg, the keys below), or a strut vehicle's travel in m (results in mm: the keys with
+``_mm`` for ``_deg``, :func:`metric_keys`; ``analysis.unit`` says which, from the layout,
+:func:`comparison_unit`), arrays ``(n, n_posts)`` in the rig's post order
 (rig/layout.py; L1..L6, R1..R6 on the reference rig; ``layout=`` a RigLayout, default the
 default rig's: the labels and the left/right pairs follow it) (1-D
 arrays are accepted by the single-metric functions); every result is in degrees or
@@ -52,7 +55,8 @@ __all__ = [
     'ARM_LABELS', 'METRIC_KEYS', 'MIN_VALID_FRACTION', 'Aligned', 'align', 'steady_window',
     'rms_error_deg', 'peak_error_deg', 'correlation', 'cycle_amplitudes',
     'magnitude_difference_pct', 'phase_lag_deg', 'left_right_asymmetry_pct',
-    'compare_arms', 'compute_report', 'RunningStats', 'wrap_deg',
+    'compare_arms', 'compute_report', 'RunningStats', 'wrap_deg', 'comparison_unit', 'metric_keys',
+    'UNITS',
 ]
 
 
@@ -61,19 +65,31 @@ def _layout(layout=None):
     if layout is None:
         from nposts_sim.rig.layout import rig_layout
         layout = rig_layout()
-    require_arms(layout)
+    comparison_unit(layout)
     return layout
 
 
-def require_arms(layout) -> None:
-    """InputError unless every station of ``layout`` is a trailing arm: the metrics are
-    road-arm angles in degrees; a strut's travel (m) is not compared yet (issue 14)."""
+UNITS = {'deg': 180.0 / math.pi, 'mm': 1e3}     # display unit per SI unit (rad, m)
+
+
+def comparison_unit(layout) -> str:
+    """The unit of the layout's comparison: 'deg' (trailing arms: angles in rad, shown in
+    deg) or 'mm' (struts: travel in m, shown in mm). A vehicle mixing both is refused (one
+    overall figure cannot pool degrees and millimetres)."""
     strut = layout.is_strut
+    if strut.all():
+        return 'mm'
     if strut.any():
         names = [p for p, s in zip(layout.post_order, strut) if s]
-        raise InputError(f"the comparison (replay, comparator) is of road-arm angles only: stations "
-                         f"{', '.join(names)} of this vehicle are struts (travel in m), which it "
-                         "does not compare yet")
+        raise InputError(f"the comparison needs one kind of station: stations {', '.join(names)} "
+                         "are struts (travel, mm), the others trailing arms (angle, deg)")
+    return 'deg'
+
+
+def metric_keys(unit: str = 'deg') -> tuple:
+    """The report's metric keys in ``unit`` ('deg' | 'mm'): the errors carry the unit, the
+    phase lag is an angle (deg) for either, magnitude and correlation are ratios."""
+    return tuple(k.replace('_deg', '_' + unit) if k in _LENGTHS else k for k in METRIC_KEYS)
 
 
 def arm_labels() -> tuple:
@@ -87,7 +103,8 @@ def __getattr__(name: str):
         return arm_labels()
     raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
 METRIC_KEYS = ('rms_error_deg', 'offset_deg', 'dynamic_rms_error_deg', 'peak_error_deg',
-               'magnitude_difference_pct', 'phase_lag_deg', 'correlation')
+               'magnitude_difference_pct', 'phase_lag_deg', 'correlation')   # trailing arms
+_LENGTHS = METRIC_KEYS[:4]          # in the station's unit (deg of arm angle, mm of travel)
 MIN_VALID_FRACTION = 0.9   # a cycle needs this fraction of valid samples to count
 AMP_EPS = 1e-12            # rad; a measured cycle amplitude below this is "no motion"
 DEG = 180.0 / math.pi
@@ -181,20 +198,21 @@ def _err(measured, simulated):
     return M, S, valid, np.ndim(measured) == 1
 
 
-def rms_error_deg(measured, simulated):
-    """RMS of (sim - meas) in deg per column (scalar for 1-D input); NaN samples masked."""
+def rms_error_deg(measured, simulated, scale=DEG):
+    """RMS of (sim - meas) in deg per column (scalar for 1-D input); NaN samples masked.
+    ``scale``: display unit per SI unit (UNITS: 1e3 gives mm of a strut's travel in m)."""
     M, S, v, one = _err(measured, simulated)
     e2 = np.where(v, (S - M) ** 2, 0.0)
     n = v.sum(axis=0)
     with np.errstate(invalid='ignore', divide='ignore'):
-        r = np.sqrt(e2.sum(axis=0) / n) * DEG
+        r = np.sqrt(e2.sum(axis=0) / n) * scale
     return _out(np.where(n > 0, r, np.nan), one)
 
 
-def peak_error_deg(measured, simulated):
-    """max |sim - meas| in deg per column; NaN samples masked."""
+def peak_error_deg(measured, simulated, scale=DEG):
+    """max |sim - meas| in deg per column; NaN samples masked; ``scale`` as rms_error_deg."""
     M, S, v, one = _err(measured, simulated)
-    e = np.where(v, np.abs(S - M), -np.inf).max(axis=0) * DEG
+    e = np.where(v, np.abs(S - M), -np.inf).max(axis=0) * scale
     return _out(np.where(v.any(axis=0), e, np.nan), one)
 
 
@@ -398,11 +416,10 @@ def left_right_asymmetry_pct(amplitudes, layout=None) -> float:
 
 
 # --------------------------------------------------------------------------- the report dict
-def _metric_dict(rms, off, peak, mag, ph, r) -> dict:
+def _metric_dict(rms, off, peak, mag, ph, r, unit) -> dict:
     dyn = math.sqrt(max(float(rms) ** 2 - float(off) ** 2, 0.0)) if math.isfinite(rms) else float('nan')
-    return {'rms_error_deg': float(rms), 'offset_deg': float(off), 'dynamic_rms_error_deg': dyn,
-            'peak_error_deg': float(peak), 'magnitude_difference_pct': float(mag),
-            'phase_lag_deg': float(ph), 'correlation': float(r)}
+    return dict(zip(metric_keys(unit), (float(rms), float(off), dyn, float(peak), float(mag),
+                                        float(ph), float(r))))
 
 
 def _finite_mean(x: np.ndarray) -> float:
@@ -411,11 +428,14 @@ def _finite_mean(x: np.ndarray) -> float:
 
 
 def _assemble(lay, labels, rms, off, e2_sum, n_valid, peak, mag, ph, r, am_mean, as_mean, info, notes):
-    """`off`: per-arm mean error (deg), NaN for an arm without valid samples."""
-    arms = {lab: _metric_dict(rms[j], off[j], peak[j], mag[j], ph[j], r[j])
+    """`off`: per-arm mean error (display unit), NaN for an arm without valid samples;
+    `e2_sum`, `am_mean`, `as_mean` SI (rad, m)."""
+    unit = comparison_unit(lay)
+    sc = UNITS[unit]
+    arms = {lab: _metric_dict(rms[j], off[j], peak[j], mag[j], ph[j], r[j], unit)
             for j, lab in enumerate(labels)}
     ntot = int(np.sum(n_valid))
-    overall_rms = math.sqrt(float(np.sum(e2_sum)) / ntot) * DEG if ntot else float('nan')
+    overall_rms = math.sqrt(float(np.sum(e2_sum)) / ntot) * sc if ntot else float('nan')
     overall_off = (math.sqrt(float(np.sum(np.where(n_valid > 0, np.nan_to_num(off) ** 2 * n_valid, 0.0)))
                              / ntot) if ntot else float('nan'))
     pk = peak[np.isfinite(peak)]
@@ -423,12 +443,13 @@ def _assemble(lay, labels, rms, off, e2_sum, n_valid, peak, mag, ph, r, am_mean,
     overall_ph = (wrap_deg(math.degrees(np.angle(np.exp(1j * np.radians(php)).sum())))
                   if php.size else float('nan'))
     overall = _metric_dict(overall_rms, overall_off, pk.max() if pk.size else float('nan'),
-                           _finite_mean(mag), overall_ph, _finite_mean(r))
+                           _finite_mean(mag), overall_ph, _finite_mean(r), unit)
     if np.all(np.isnan(ph)) and info.get('kind') == 'ramp':
         notes.append('phase_lag_deg is NaN: not defined for ramp excitation')
-    info['mean_amplitude_deg'] = {
-        'measured': {lab: float(am_mean[j] * DEG) for j, lab in enumerate(labels)},
-        'model': {lab: float(as_mean[j] * DEG) for j, lab in enumerate(labels)}}
+    info['unit'] = unit
+    info[f'mean_amplitude_{unit}'] = {
+        'measured': {lab: float(am_mean[j] * sc) for j, lab in enumerate(labels)},
+        'model': {lab: float(as_mean[j] * sc) for j, lab in enumerate(labels)}}
     return {'overall': overall, 'arms': arms,
             'left_right_asymmetry_pct': {'measured': _lr_asym(am_mean, lay),
                                          'model': _lr_asym(as_mean, lay)},
@@ -449,6 +470,7 @@ def compute_report(t, measured, simulated, *, kind: str = 'harmonic',
     if kind not in _KINDS:
         raise InputError(f"kind must be 'harmonic' or 'ramp', not {kind!r}")
     lay = _layout(layout)
+    sc = UNITS[comparison_unit(lay)]
     labels = lay.post_order if labels is None else labels
     t = _check_time(t, 't')
     M, S, V, _ = _err(measured, simulated)
@@ -478,8 +500,8 @@ def compute_report(t, measured, simulated, *, kind: str = 'harmonic',
             'window_s': [t0, t1], 'n_cycles': int(K), 'n_samples': int(t.size),
             'masked_samples': {labels[j]: int(masked[j]) for j in range(len(labels))}}
     with np.errstate(invalid='ignore', divide='ignore'):
-        off = np.where(n > 0, np.where(V, S - M, 0.0).sum(axis=0) / np.maximum(n, 1) * DEG, np.nan)
-    return _assemble(lay, labels, rms_error_deg(M, S), off, e2, n, peak_error_deg(M, S), mag, ph,
+        off = np.where(n > 0, np.where(V, S - M, 0.0).sum(axis=0) / np.maximum(n, 1) * sc, np.nan)
+    return _assemble(lay, labels, rms_error_deg(M, S, sc), off, e2, n, peak_error_deg(M, S, sc), mag, ph,
                      correlation(M, S), _mean_amp(am), _mean_amp(as_), info, notes)
 
 
@@ -519,6 +541,7 @@ class RunningStats:
                  labels: Sequence[str] | None = None, layout=None) -> None:
         """``n_arms``, ``labels``: default those of ``layout`` (default the default rig's)."""
         self.layout = _layout(layout)
+        self.scale = UNITS[comparison_unit(self.layout)]     # display unit per SI unit
         labels = self.layout.post_order if labels is None else labels
         n_arms = len(labels) if n_arms is None else n_arms
         if kind not in _KINDS:
@@ -625,11 +648,11 @@ class RunningStats:
         k = self.n.size
         notes: list[str] = []
         with np.errstate(invalid='ignore', divide='ignore'):
-            rms = np.where(self.n > 0, np.sqrt(self.e2 / self.n) * DEG, np.nan)
+            rms = np.where(self.n > 0, np.sqrt(self.e2 / self.n) * self.scale, np.nan)
             den = np.sqrt(self.m2_m * self.m2_s)
             r = np.where((self.n >= 2) & (den > 0), self.c_ms / den, np.nan)
-        peak = np.where(self.n > 0, self.peak * DEG, np.nan)
-        off = np.where(self.n > 0, (self.mean_s - self.mean_m) * DEG, np.nan)
+        peak = np.where(self.n > 0, self.peak * self.scale, np.nan)
+        off = np.where(self.n > 0, (self.mean_s - self.mean_m) * self.scale, np.nan)
         mag = np.full(k, np.nan)
         ph = np.full(k, np.nan)
         am_mean = as_mean = np.full(k, np.nan)

@@ -2,7 +2,8 @@
 
 ``write_report(out_dir, report, t, measured, simulated, meta)`` where ``report`` is the dict
 of :func:`nposts_sim.compare.metrics.compute_report` / ``compare_arms`` and ``t`` (n,),
-``measured``/``simulated`` (n, n_posts) rad are the aligned signals it was computed from;
+``measured``/``simulated`` (n, n_posts) SI (rad; a strut vehicle's travel in m, shown in mm)
+are the aligned signals it was computed from;
 ``layout`` (a RigLayout, default the default rig's) gives the arms' grid and joint names.
 
 Files written in ``out_dir``:
@@ -28,12 +29,12 @@ from typing import Any
 
 import numpy as np
 
-from nposts_sim.compare.metrics import METRIC_KEYS
+from nposts_sim.compare.metrics import metric_keys
 from nposts_sim.rig.layout import rig_layout
 from nposts_sim.errors import InputError
 from nposts_sim.io.bags import TOPICS, RigBagWriter
 
-__all__ = ['write_report', 'METRIC_HEADERS']
+__all__ = ['write_report', 'METRIC_HEADERS', 'metric_headers']
 
 METRIC_HEADERS = {
     'rms_error_deg': 'RMS error (deg)',
@@ -44,6 +45,19 @@ METRIC_HEADERS = {
     'phase_lag_deg': 'Phase lag, sim behind meas (deg)',
     'correlation': 'Correlation r (-)',
 }
+# unit -> (report title, axis label, what is compared, plot title)
+WHAT = {'deg': ('Road-arm', 'arm angle', 'arms', 'Road-arm angle'),
+        'mm': ('Strut travel', 'strut travel', 'struts', 'Strut travel')}
+
+
+def metric_headers(unit: str = 'deg') -> dict:
+    """Metric key -> column header in ``unit`` ('deg': road arms, 'mm': struts)."""
+    return {k: h.replace('(deg)', f'({unit})') if k != 'phase_lag_deg' else h
+            for k, h in zip(metric_keys(unit), METRIC_HEADERS.values())}
+
+
+def _unit(report: dict) -> str:
+    return report.get('analysis', {}).get('unit', 'deg')
 
 DEFINITIONS = """\
 - RMS error, peak error, correlation: over every valid (non-NaN) sample of the aligned record.
@@ -98,13 +112,15 @@ def _check(report: dict) -> None:
     for key in ('overall', 'arms', 'left_right_asymmetry_pct'):
         if key not in report:
             raise InputError(f'report dict lacks the key {key!r}')
-    missing = [k for k in METRIC_KEYS if k not in report['overall']]
+    missing = [k for k in metric_keys(_unit(report)) if k not in report['overall']]
     if missing:
         raise InputError(f'report["overall"] lacks {missing}')
 
 
 def _markdown(report: dict, meta: dict, files: dict) -> str:
-    lines = ['# Road-arm comparison: measured vs simulated', '']
+    unit = _unit(report)
+    keys, headers = metric_keys(unit), metric_headers(unit)
+    lines = [f'# {WHAT[unit][0]} comparison: measured vs simulated', '']
     if meta:
         lines += ['| item | value |', '|---|---|']
         lines += [f'| {k} | {v} |' for k, v in meta.items()]
@@ -118,17 +134,17 @@ def _markdown(report: dict, meta: dict, files: dict) -> str:
                   f"| steady window (s) | {_fmt(win[0]) + ' .. ' + _fmt(win[1]) if win else 'n/a'} |",
                   f"| cycles | {ana.get('n_cycles')} |",
                   f"| samples | {ana.get('n_samples')} |", '']
-    head = '| | ' + ' | '.join(METRIC_HEADERS[k] for k in METRIC_KEYS) + ' |'
-    sep = '|---|' + '---:|' * len(METRIC_KEYS)
+    head = '| | ' + ' | '.join(headers[k] for k in keys) + ' |'
+    sep = '|---|' + '---:|' * len(keys)
     lines += ['## Overall', '', head, sep,
-              '| all arms | ' + ' | '.join(_fmt(report['overall'][k]) for k in METRIC_KEYS)
+              f'| all {WHAT[unit][2]} | ' + ' | '.join(_fmt(report['overall'][k]) for k in keys)
               + ' |', '']
-    amp = ana.get('mean_amplitude_deg', {})
-    lines += ['## Per arm', '',
-              head[:-1] + '| Amplitude meas (deg) | Amplitude sim (deg) |',
+    amp = ana.get(f'mean_amplitude_{unit}', {})
+    lines += [f'## Per {WHAT[unit][2][:-1]}', '',
+              head[:-1] + f'| Amplitude meas ({unit}) | Amplitude sim ({unit}) |',
               sep + '---:|---:|']
     for lab, m in report['arms'].items():
-        lines.append(f'| {lab} | ' + ' | '.join(_fmt(m.get(k)) for k in METRIC_KEYS) + ' | '
+        lines.append(f'| {lab} | ' + ' | '.join(_fmt(m.get(k)) for k in keys) + ' | '
                      + _fmt(amp.get('measured', {}).get(lab)) + ' | '
                      + _fmt(amp.get('model', {}).get(lab)) + ' |')
     lr = report['left_right_asymmetry_pct']
@@ -153,29 +169,31 @@ def _plot(path: Path, t, measured, simulated, report: dict, error: bool, lay) ->
     FigureCanvasAgg(fig)
     axes = fig.subplots(2, lay.stations_per_side, sharex=True, sharey=True, squeeze=False)
     win = report.get('analysis', {}).get('window_s')
+    unit = _unit(report)
+    me, si, err = (lay.display(x)[0] for x in (measured, simulated, simulated - measured))
     for j, lab in enumerate(lay.post_order):
         row, col = int(lay.side[j]), int(lay.station[j])
         ax = axes[row, col]
         if error:
-            ax.plot(t, np.degrees(simulated[:, j] - measured[:, j]), color='tab:purple', lw=0.8)
+            ax.plot(t, err[:, j], color='tab:purple', lw=0.8)
             ax.axhline(0.0, color='0.5', lw=0.5)
         else:
-            ax.plot(t, np.degrees(measured[:, j]), color='k', lw=0.9, label='measured')
-            ax.plot(t, np.degrees(simulated[:, j]), color='tab:red', lw=0.9, ls='--',
+            ax.plot(t, me[:, j], color='k', lw=0.9, label='measured')
+            ax.plot(t, si[:, j], color='tab:red', lw=0.9, ls='--',
                     label='simulated')
         if win:
             ax.axvspan(win[0], win[1], color='tab:blue', alpha=0.06, lw=0)
         m = report['arms'].get(lab, {})
-        ax.set_title(f"{lab}  rms {_fmt(m.get('rms_error_deg'), 2)} deg, "
+        ax.set_title(f"{lab}  rms {_fmt(m.get(f'rms_error_{unit}'), 2)} {unit}, "
                      f"mag {_fmt(m.get('magnitude_difference_pct'), 1)} %", fontsize=8)
         ax.grid(True, lw=0.3)
         if col == 0:
-            ax.set_ylabel(('sim - meas' if error else 'arm angle') + ' (deg)')
+            ax.set_ylabel(('sim - meas' if error else WHAT[unit][1]) + f' ({unit})')
         if row == 1:
             ax.set_xlabel('time (s)')
     if not error:
         axes[0, 0].legend(fontsize=7, loc='best')
-    fig.suptitle('Road-arm angle ' + ('error, simulated - measured' if error
+    fig.suptitle(f'{WHAT[unit][3]} ' + ('error, simulated - measured' if error
                                       else 'measured vs simulated')
                  + f' (top: left {lay.span(0)}, bottom: right {lay.span(1)})')
     fig.savefig(path, dpi=110)
