@@ -208,8 +208,9 @@ class Comparator(Node):
             lr = snap["left_right_asymmetry_pct"]
             values["left_right_asymmetry_pct.measured"] = lr["measured"]
             values["left_right_asymmetry_pct.model"] = lr["model"]
+            key = f"rms_error_{snap['analysis']['unit']}"     # deg (arms) | mm (struts)
             for lab, m in snap["arms"].items():
-                values[f"{lab}.rms_error_deg"] = m["rms_error_deg"]
+                values[f"{lab}.{key}"] = m[key]
         if self.finished:
             text = "report written" if self.report else "finished"
         t = self.pairs[-1][0] if self.pairs else 0.0
