@@ -37,6 +37,7 @@ pans:
   # the values above: x = pivot_x - length cos(rest) (1.9492597 .. -1.9507403 m), y = pivot_y,
   # plate top (undeflected) z = pivot_z - length sin(rest) - wheel radius = -1.0025 m.
   # source: reference-rig "Posts and dishpans" (stations 1,3,4,6 stops + rails; 2,5 flat); paper s7
+  # (one list for both sides; sides that differ: kinds: {left: [...], right: [...]})
   kinds: [stops, flat, stops, stops, flat, stops]
   # source: reference-rig "Posts and dishpans" (steel plate 0.90 m (x) by 0.40 m (y))
   size_x_m: 0.90

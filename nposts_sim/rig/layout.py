@@ -162,9 +162,7 @@ def _read(path: str) -> RigLayout:
     radius = wheel.number("radius_m", positive=True)
     wheel.done()
     pans = r.mapping("pans")
-    kinds = pans.raw("kinds")
-    if not isinstance(kinds, list) or len(kinds) != n or any(k not in PAN_KINDS for k in kinds):
-        pans.fail("kinds", f"expected {n} entries (one per station) each 'stops' or 'flat', got {kinds!r}")
+    kinds = _pan_kinds(pans, n)
     pan = MappingProxyType({f: pans.number(k, positive=True) for f, k in PAN_KEYS})
     pans.done()
     envelope = _envelope(r.mapping("envelope"), want)
@@ -183,8 +181,24 @@ def _read(path: str) -> RigLayout:
         pivot_x=_frozen(pivot_x.tolist() * 2), pivot_y=_frozen([pivot_y[0]] * n + [pivot_y[1]] * n),
         pivot_z=pivot_z, arm_length_m=length, rest_angle_rad=rest, wheel_radius_m=radius,
         pan_x=_frozen(pan_x * 2), pan_y=_frozen([pivot_y[0]] * n + [pivot_y[1]] * n), pan_z=pan_z,
-        pan_kind=tuple(kinds) * 2, pan=pan, envelope=envelope,
+        pan_kind=kinds, pan=pan, envelope=envelope,
         suspension=("strut" if given == "wheel" else "trailing_arm",) * (2 * n))
+
+
+def _pan_kinds(pans, n) -> tuple:
+    """`pans.kinds`: one per station, both sides alike ([stops, flat, ..]), or per side
+    ({left: [..], right: [..]}) -> (n_posts,) post order."""
+    kinds = pans.raw("kinds")
+    sides = [kinds.get(k) for k in SIDE_KEYS] if isinstance(kinds, dict) else [kinds, kinds]
+    extra = sorted(set(kinds) - set(SIDE_KEYS), key=str) if isinstance(kinds, dict) else []
+    for key, ks in zip(SIDE_KEYS, sides):
+        where = f"kinds.{key}" if isinstance(kinds, dict) else "kinds"
+        if extra:
+            pans.fail(f"kinds.{extra[0]}", "unknown key (known here: left, right)")
+        if not isinstance(ks, list) or len(ks) != n or any(k not in PAN_KINDS for k in ks):
+            pans.fail(where, f"expected {n} entries (one per station) each 'stops' or 'flat', "
+                             f"got {ks!r}")
+    return tuple(sides[0]) + tuple(sides[1])
 
 
 ENVELOPE_KEYS = ("stroke_m", "speed_mps", "accel_mps2")     # Envelope's fields, in order

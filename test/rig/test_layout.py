@@ -79,3 +79,22 @@ def test_each_station_names_its_suspension_joint_and_unit():
     v, units = lay.display(q)
     assert units[0] == "mm" and units[1] == "deg" and v[0] == 500.0 and v[1] == np.degrees(0.5)
     assert rig_layout().arm_joints == rig_layout().names("road_arm_")
+
+
+def test_pan_kinds_may_differ_between_the_sides(tmp_path):
+    # a rig whose left and right pans differ: pans.kinds per side, post order left then right
+    d = yaml.safe_load((config_dir() / "rig.yaml").read_text())
+    left = ["stops", "flat", "stops", "stops", "flat", "stops"]
+    d["pans"]["kinds"] = {"left": left, "right": ["flat"] * 6}
+    p = tmp_path / "rig.yaml"
+    p.write_text(yaml.safe_dump(d))
+    assert rig_layout(p).pan_kind == tuple(left) + ("flat",) * 6
+    d["pans"]["kinds"] = {"left": left, "right": ["flat"] * 5}
+    p.write_text(yaml.safe_dump(d) + "\n")        # another size: read again
+    with pytest.raises(InputError, match=r"pans\.kinds\.right: expected 6 entries"):
+        rig_layout(p)
+    d["pans"]["kinds"] = {"left": left, "rigth": left}
+    p.write_text(yaml.safe_dump(d) + "\n\n")
+    with pytest.raises(InputError, match=r"pans\.kinds\.rigth: unknown key"):
+        rig_layout(p)
+    rig_layout.cache_clear()
