@@ -57,7 +57,8 @@ def one(settle_s, scene=None):
     fx, vcom, keep, m = at_rest(sess)
     res = simulate(sess, run_by_name("shake_70mm_1.0hz")._replace(duration_s=9.0))
     com = (res.x[:, keep, 0] * m).sum(axis=1) / m.sum()
-    stops = res.contacts[:, :12, 1] > 0
+    lay = sess.layout                                 # the wheel-pan pairs: the first n_posts rows
+    stops = res.contacts[:, :lay.n_posts, 1] > 0
     first = np.nonzero(stops.any(axis=1))[0]
     k = int(first[0]) if len(first) else len(res.t) - 1
     steady = (res.t > 3.0) & (res.t < 6.0)
@@ -67,7 +68,8 @@ def one(settle_s, scene=None):
             "first_stop_contact_s": float(res.t[k]) if len(first) else None,
             "com_creep_to_first_contact_mm": float((com[k] - com[0]) * 1e3),
             "hull_surge_pp_steady_mm": float(np.ptp(hull[steady]) * 1e3),
-            "stop_contact_samples": stops.sum(axis=0)[[0, 2, 3, 5, 6, 8, 9, 11]].astype(int).tolist()}
+            "stop_contact_samples": stops.sum(axis=0)[[j for j, k in enumerate(lay.pan_kind)
+                                                       if k == "stops"]].astype(int).tolist()}
 
 
 def main():
