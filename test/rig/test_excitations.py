@@ -31,7 +31,7 @@ def test_rig_yaml_values_match_data_sheet():
     c = rig_layout()
     assert c.post_order == POST_NAMES
     assert c.sample_rate_hz == 205.0
-    assert tuple(c.envelope) == (0.150, 1.0, 30.0)
+    assert c.envelope.uniform and tuple(c.envelope.post(0)) == (0.150, 1.0, 30.0)   # every post
     assert c.n_posts == 12 and c.stations_per_side == 6
     assert c.names("post_")[0] == "post_L1" and c.arm_joints[-1] == "road_arm_R6"
     assert c.rest_angle_rad == pytest.approx(math.radians(30.0), abs=1e-15)  # rounding of the literal
