@@ -51,7 +51,6 @@ def wheel_offsets(sess):
 
 RUNS = (("shake_70mm_1.0hz", 9.0), ("shake_70mm_1.0hz", 15.0), ("shake_40mm_1.0hz", 15.0))
 SLIP_RUNS = (("shake_40mm_1.0hz", 15.0), ("shake_70mm_1.0hz", 9.0))
-STOP_STATIONS = [0, 2, 3, 5, 6, 8, 9, 11]     # the default rig's stations 1, 3, 4, 6 per side
 
 
 def shake(sess, keep, m, name, duration):
@@ -60,7 +59,9 @@ def shake(sess, keep, m, name, duration):
     from nposts_sim.rig.runner import simulate
     res = simulate(sess, run_by_name(name)._replace(duration_s=duration))
     com = (res.x[:, keep, 0] * m).sum(axis=1) / m.sum()
-    stops = res.contacts[:, :12, 1] > 0
+    lay = sess.layout                     # the wheel-pan pairs: the first n_posts contact rows
+    stops = res.contacts[:, :lay.n_posts, 1] > 0
+    stop_pans = [j for j, kind in enumerate(lay.pan_kind) if kind == "stops"]   # pans with stops
     first = np.nonzero(stops.any(axis=1))[0]
     k = int(first[0]) if len(first) else len(res.t) - 1
     steady = (res.t > 3.0) & (res.t < 6.0)
@@ -71,7 +72,7 @@ def shake(sess, keep, m, name, duration):
             "com_creep_at_end_mm": float((com[-1] - com[0]) * 1e3),
             "hull_x_range_mm": [float(hull.min() * 1e3), float(hull.max() * 1e3)],
             "hull_surge_pp_steady_mm": float(np.ptp(hull[steady]) * 1e3),
-            "stop_contact_samples": stops.sum(axis=0)[STOP_STATIONS].astype(int).tolist()}
+            "stop_contact_samples": stops.sum(axis=0)[stop_pans].astype(int).tolist()}
 
 
 def one(settle_s, scene=None, runs=None):
