@@ -56,6 +56,7 @@ def write_outputs(out, pset, fit, bags, engine):
            "function_evaluations": fit.nfev, "model_runs": fit.runs, "wall_s": fit.wall_s,
            "worker_cpu_s": fit.cpu_s, "simulated_s": fit.simulated_s,
            "full_jacobians": fit.jacobians, "broyden_updates": fit.updates,
+           "grouped_jacobians": fit.grouped, "refine_steps_sigma": list(fit.refine_sigma),
            "optimiser": fit.status, "engine": {"kind": engine.kind, "workers": engine.n_workers,
                                                "dashboard": engine.dashboard}}
     (out / "calibration.json").write_text(json.dumps(doc, indent=2) + "\n")
@@ -134,9 +135,11 @@ def add_parser(sub, name="calibrate", helptext=None):
                    help="each trial settles from scratch (default) or from the base scene's "
                         "settled state (faster; its rest pose may differ within the friction "
                         "band: docs/calibration.md)")
-    p.add_argument("--jacobian", choices=("fd", "broyden"), default="fd",
-                   help="full finite differences at every iterate (default) or Broyden updates "
-                        "between full ones (the intervals always from a full one)")
+    p.add_argument("--jacobian", choices=("fd", "broyden", "grouped"), default="fd",
+                   help="full finite differences at every iterate (default), Broyden updates "
+                        "between full ones, or grouped differences (one parameter of every "
+                        "wheel per run, each arm's own columns; full-Jacobian steps at the end); "
+                        "the intervals always from a full one")
     p.add_argument("--jacobian-every", type=int, default=3,
                    help="with --jacobian broyden: a full Jacobian every K-th iterate (and after "
                         "a rejected step)")

@@ -6,8 +6,10 @@ each bag's window (the comparator's RMS error is their RMS). scipy.optimize.leas
 minimises their sum of squares. The Jacobian is by forward differences (step STEP_FRACTION of
 each parameter's scale, backwards at an upper bound): one model run per parameter, all of
 them submitted to the engine at once (nposts_sim/engine.py); evaluations are cached by x.
-Options (docs/calibration.md): rank-one Broyden updates between full Jacobians
-(calib/jacobian.py), and trials settled from the base scene's settled state (rig/settle.py).
+Options (docs/calibration.md): rank-one Broyden updates between full Jacobians, or grouped
+(coloured) Jacobians that perturb one parameter of every wheel per run and read each arm's own
+columns, ended by full-Jacobian Gauss-Newton steps (calib/jacobian.py, `refine` below); and
+trials settled from the base scene's settled state (rig/settle.py).
 
 At the optimum x*, with J the Jacobian there, m residuals and n parameters:
   s^2 = |r|^2 / (m - n)                     residual variance
@@ -37,7 +39,7 @@ from scipy.optimize import least_squares
 from nposts_sim.errors import InputError, NpostsError
 
 from .evaluate import measured, simulate_bags
-from .jacobian import Jacobians
+from .jacobian import Jacobians, grouped
 from .params import STEP_FRACTION, ParamSet
 
 Z95 = 1.959963984540054
@@ -106,14 +108,28 @@ class Evaluator:
         self.points.append(np.asarray(x, float).tobytes())
         return self.residuals([x])[0]
 
-    def jac(self, x):
-        x = np.asarray(x, float)
+    def steps(self, x):
+        """Forward-difference steps: STEP_FRACTION of the scales, backwards at an upper bound."""
         h = STEP_FRACTION * self.pset.scale
-        up = x + h > self.pset.hi
-        h = np.where(up, -h, h)
+        return np.where(np.asarray(x, float) + h > self.pset.hi, -h, h)
+
+    @property
+    def row_arm(self):
+        """The arm (post index) of every residual row."""
+        return np.concatenate([np.tile(np.arange(m.shape[1]), m.shape[0]) for _, m in self.meas])
+
+    def jac(self, x):
+        """The full forward-difference Jacobian: n + 1 model runs, submitted at once."""
+        x = np.asarray(x, float)
+        h = self.steps(x)
         pts = [x] + [x + np.eye(x.size)[j] * h[j] for j in range(x.size)]
         rs = self.residuals(pts)
         return np.column_stack([(rs[j + 1] - rs[0]) / h[j] for j in range(x.size)])
+
+    def grouped_jac(self, x):
+        """The grouped (coloured) forward-difference Jacobian, calib/jacobian.py: one model
+        run per group (4 for 4 kinds x 12 wheels) + the base."""
+        return grouped(self.residuals, x, self.steps(x), self.pset.param_arm, self.row_arm)
 
 
 class Fit(NamedTuple):
@@ -140,6 +156,9 @@ class Fit(NamedTuple):
     simulated_s: float = 0.0  # the model runs' simulated time (settles and bags)
     jacobians: int = 0        # full finite-difference Jacobians (the final one included)
     updates: int = 0          # Broyden updates
+    grouped: int = 0          # grouped (coloured) Jacobians
+    refine_sigma: list = []   # grouped fits: the full-Jacobian steps (calib/fit.py refine)
+    x_opt: np.ndarray = None  # the optimiser's end point (a grouped fit's, before refine)
 
 
 def serial_inflation(blocks):
@@ -195,10 +214,11 @@ def uncertainty(J, r, scale, resolution, names, blocks=None):
 
 
 def calibrate(pset: ParamSet, bags, engine, max_nfev=20, log=print, settle="cold",
-              jacobian="fd", every=3):
+              jacobian="fd", every=3, ev=None):
     """The fit (class Fit). settle: Evaluator's; jacobian / every: calib/jacobian.py's. The
-    intervals are from a full finite-difference Jacobian at the optimum whatever `jacobian`."""
-    ev = Evaluator(pset, bags, engine, settle=settle)
+    intervals are from a full finite-difference Jacobian at the optimum whatever `jacobian`.
+    ev: an Evaluator to use (its cache and counts then stay with the caller)."""
+    ev = ev or Evaluator(pset, bags, engine, settle=settle)
     jacs = Jacobians(ev, jacobian, every)
     t0 = time.perf_counter()
     r0 = ev.fun(pset.x0)
@@ -208,25 +228,76 @@ def calibrate(pset: ParamSet, bags, engine, max_nfev=20, log=print, settle="cold
         it["n"] += 1
         full = jacs.full
         J = jacs(x)
+        how = "grouped" if jacs.kind == "grouped" else ("full" if jacs.full > full else "Broyden")
         rms = float(np.sqrt(np.mean(ev.residuals([x])[0] ** 2)))
-        log(f"[calibrate] Jacobian {it['n']} ({'full' if jacs.full > full else 'Broyden'}): "
-            f"RMS {np.degrees(rms):.4f} deg, {ev.runs} runs, {time.perf_counter() - t0:.0f} s")
+        log(f"[calibrate] Jacobian {it['n']} ({how}): RMS {np.degrees(rms):.4f} deg, "
+            f"{ev.runs} runs, {time.perf_counter() - t0:.0f} s")
         return J
 
     res = least_squares(ev.fun, pset.x0, jac=jac, bounds=(pset.lo, pset.hi),
                         x_scale=pset.scale, method="trf", max_nfev=max_nfev,
                         xtol=1e-3, ftol=1e-4, gtol=1e-8)
     runs = ev.runs
-    J = ev.jac(res.x)            # full, for the intervals (cached when the last one was here)
-    r = ev.fun(res.x)
+    x, steps = res.x, []
+    if jacobian == "grouped":
+        x, J, steps, n_full = refine(ev, res.x, log)
+    else:
+        n_full = int(ev.runs > runs)
+        J = ev.jac(x)            # full, for the intervals (cached when the last one was here)
+    r = ev.fun(x)
     blocks = ev.blocks(r)
     sig, half, ok, reason, corr, sv, sens, s = uncertainty(J, r, pset.scale, pset.resolution,
                                                            pset.names, blocks)
-    return Fit(pset.names, pset.x0, res.x, sig, half, ok, reason, corr, sv, sens, s,
+    return Fit(pset.names, pset.x0, x, sig, half, ok, reason, corr, sv, sens, s,
                serial_inflation(blocks)[1],
                float(np.sqrt(np.mean(r0 ** 2))), float(np.sqrt(np.mean(r ** 2))), r.size,
                int(res.nfev), ev.runs, time.perf_counter() - t0, res.message, ev.cpu_s,
-               ev.simulated_s, jacs.full + (ev.runs > runs), jacs.updates)
+               ev.simulated_s, jacs.full + n_full, jacs.updates, jacs.grouped, steps, res.x)
+
+
+REFINE_SIGMA = 0.1        # a Gauss-Newton step below this many sigma of every parameter: done
+REFINE_STEPS = 4
+
+
+def refine(ev, x, log=print):
+    """The end of a grouped fit: the full forward-difference Jacobian J at its end point x,
+    then Gauss-Newton steps with that J over the identifiable parameters (the others are held:
+    the data do not fix them) while a step moves some parameter by more than REFINE_SIGMA of
+    its sigma and lowers the cost. The optimum of the grouped fit is where the grouped
+    Jacobian's gradient J_g^T r vanishes, the full one's only where the hull's coupling (the
+    entries J_g neglects) is nil or the residuals are; these steps move it to the full
+    Jacobian's optimum. If they moved some parameter by more than its finite-difference step
+    (STEP_FRACTION of its scale) in all, J is taken afresh there (and the steps repeated):
+    within one step the Jacobian's change is within the forward difference's own truncation
+    error, so the intervals come from a full Jacobian as good as one taken at the estimate.
+    Returns (x, J, step sizes in sigma: the largest over the parameters, one per step tried,
+    the first being the grouped optimum's distance from the full one's; full Jacobians taken)."""
+    pset = ev.pset
+    J, r, x_j = ev.jac(x), ev.fun(x), np.array(x, float)
+    n_full = 1
+    sizes = []
+    for _ in range(REFINE_STEPS):
+        sig, _, ok = uncertainty(J, r, pset.scale, pset.resolution, pset.names)[:3]
+        if not ok.any():
+            break
+        Js = J[:, ok] * pset.scale[ok]
+        dx = np.zeros_like(x)
+        dx[ok] = np.linalg.lstsq(Js, -r, rcond=None)[0] * pset.scale[ok]
+        xn = np.clip(x + dx, pset.lo, pset.hi)
+        size = float(np.max(np.abs(xn - x)[ok] / sig[ok]))
+        sizes.append(size)
+        if size <= REFINE_SIGMA:
+            break
+        rn = ev.fun(xn)
+        log(f"[calibrate] full-Jacobian step of {size:.2g} sigma: RMS "
+            f"{np.degrees(np.sqrt(np.mean(r ** 2))):.4f} -> {np.degrees(np.sqrt(np.mean(rn ** 2))):.4f} deg")
+        if rn @ rn >= r @ r:
+            break
+        x, r = xn, rn
+        if np.any(np.abs(x - x_j) > STEP_FRACTION * pset.scale):
+            J, x_j = ev.jac(x), np.array(x)
+            n_full += 1
+    return x, J, sizes, n_full
 
 
 def calibrated_x(pset: ParamSet, fit: Fit):

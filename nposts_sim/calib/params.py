@@ -148,6 +148,12 @@ class ParamSet:
         if bad:
             raise InputError(f"scene's start value of {bad[0]} lies outside its bounds")
 
+    @property
+    def param_arm(self):
+        """Each parameter's wheel (post index), -1 for a global one (calib/jacobian.py)."""
+        return np.array([self.wheels.index(n.partition(":")[2]) if n.partition(":")[2] else -1
+                         for n in self.names])
+
     def base_scene(self):
         """The base scene as a dict its rig and vehicle files resolve from (the warm start's
         base: calib/evaluate.py)."""
