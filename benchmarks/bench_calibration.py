@@ -88,7 +88,7 @@ def main():
           f"{cpu / a.workers / 60:.1f} min: the wall time on {a.workers} idle cores); "
           f"wall {wall / 60:.1f} min at load {load0[0]:.1f} -> {load1[0]:.1f}")
     print(f"Jacobians: {fit.jacobians} full, {fit.grouped} grouped, {fit.updates} Broyden; "
-          f"full-Jacobian end steps (sigma): {[round(v, 3) for v in fit.refine_sigma]}")
+          f"the grouped stage's end point {fit.grouped_offset:.3g} sigma from the estimate")
     print(f"identified {int(fit.identifiable.sum())}/{len(pset.names)}; truth inside the 95 % "
           f"interval for {int((inside & fit.identifiable).sum())} of them")
     for j, n in enumerate(pset.names):
@@ -97,7 +97,7 @@ def main():
     print(f"load average after: {load1}")
     save(f"calibration_bench_{a.scene}_{a.settle}_{a.jacobian}", {**extra,
         "worker_cpu_s": cpu, "jacobians": fit.jacobians, "grouped": fit.grouped,
-        "refine_sigma": fit.refine_sigma, "scene": a.scene, "settle": a.settle,
+        "grouped_offset_sigma": fit.grouped_offset, "scene": a.scene, "settle": a.settle,
         "jacobian": a.jacobian, "t1": a.t1, "simulated_s": fit.simulated_s,
         "params": pset.names, "truth": truth.tolist(), "estimate": fit.x.tolist(),
         "half95": fit.half95.tolist(), "identifiable": fit.identifiable.tolist(),
@@ -111,8 +111,8 @@ def _grouped_figures(ev, pset, fit):
     """Coupling at the grouped end point and intervals against the residual window's length."""
     from nposts_sim.calib.fit import uncertainty
     from nposts_sim.calib.jacobian import coupling
-    x = fit.x_opt
-    Jf, Jg = ev.jac(x), ev.grouped_jac(x)        # both cached (refine's, the optimiser's)
+    x = fit.x_grouped
+    Jf, Jg = ev.jac(x), ev.grouped_jac(x)        # both cached (the stages' Jacobians there)
     off, own, tot = coupling(Jf, Jg, pset.param_arm, ev.row_arm)
     kinds = [n.partition(":")[0] for n in pset.names]
     out = {"coupling": {}}

@@ -56,7 +56,7 @@ def write_outputs(out, pset, fit, bags, engine):
            "function_evaluations": fit.nfev, "model_runs": fit.runs, "wall_s": fit.wall_s,
            "worker_cpu_s": fit.cpu_s, "simulated_s": fit.simulated_s,
            "full_jacobians": fit.jacobians, "broyden_updates": fit.updates,
-           "grouped_jacobians": fit.grouped, "refine_steps_sigma": list(fit.refine_sigma),
+           "grouped_jacobians": fit.grouped, "grouped_offset_sigma": fit.grouped_offset,
            "optimiser": fit.status, "engine": {"kind": engine.kind, "workers": engine.n_workers,
                                                "dashboard": engine.dashboard}}
     (out / "calibration.json").write_text(json.dumps(doc, indent=2) + "\n")

@@ -8,8 +8,8 @@ each parameter's scale, backwards at an upper bound): one model run per paramete
 them submitted to the engine at once (nposts_sim/engine.py); evaluations are cached by x.
 Options (docs/calibration.md): rank-one Broyden updates between full Jacobians, or grouped
 (coloured) Jacobians that perturb one parameter of every wheel per run and read each arm's own
-columns, ended by full-Jacobian Gauss-Newton steps (calib/jacobian.py, `refine` below); and
-trials settled from the base scene's settled state (rig/settle.py).
+columns, as a first stage followed by the full-Jacobian fit from its end point
+(calib/jacobian.py); and trials settled from the base scene's settled state (rig/settle.py).
 
 At the optimum x*, with J the Jacobian there, m residuals and n parameters:
   s^2 = |r|^2 / (m - n)                     residual variance
@@ -157,8 +157,8 @@ class Fit(NamedTuple):
     jacobians: int = 0        # full finite-difference Jacobians (the final one included)
     updates: int = 0          # Broyden updates
     grouped: int = 0          # grouped (coloured) Jacobians
-    refine_sigma: list = []   # grouped fits: the full-Jacobian steps (calib/fit.py refine)
-    x_opt: np.ndarray = None  # the optimiser's end point (a grouped fit's, before refine)
+    x_grouped: np.ndarray = None   # a grouped fit's first stage's end point
+    grouped_offset: float = float("nan")   # its distance from the estimate, in sigma (largest)
 
 
 def serial_inflation(blocks):
@@ -219,85 +219,50 @@ def calibrate(pset: ParamSet, bags, engine, max_nfev=20, log=print, settle="cold
     intervals are from a full finite-difference Jacobian at the optimum whatever `jacobian`.
     ev: an Evaluator to use (its cache and counts then stay with the caller)."""
     ev = ev or Evaluator(pset, bags, engine, settle=settle)
-    jacs = Jacobians(ev, jacobian, every)
     t0 = time.perf_counter()
     r0 = ev.fun(pset.x0)
     it = {"n": 0}
 
-    def jac(x):
-        it["n"] += 1
-        full = jacs.full
-        J = jacs(x)
-        how = "grouped" if jacs.kind == "grouped" else ("full" if jacs.full > full else "Broyden")
-        rms = float(np.sqrt(np.mean(ev.residuals([x])[0] ** 2)))
-        log(f"[calibrate] Jacobian {it['n']} ({how}): RMS {np.degrees(rms):.4f} deg, "
-            f"{ev.runs} runs, {time.perf_counter() - t0:.0f} s")
-        return J
+    def solve(x0, jacs, max_nfev):
+        def jac(x):
+            it["n"] += 1
+            full = jacs.full
+            J = jacs(x)
+            how = "grouped" if jacs.kind == "grouped" else \
+                ("full" if jacs.full > full else "Broyden")
+            rms = float(np.sqrt(np.mean(ev.residuals([x])[0] ** 2)))
+            log(f"[calibrate] Jacobian {it['n']} ({how}): RMS {np.degrees(rms):.4f} deg, "
+                f"{ev.runs} runs, {time.perf_counter() - t0:.0f} s")
+            return J
+        return least_squares(ev.fun, x0, jac=jac, bounds=(pset.lo, pset.hi),
+                             x_scale=pset.scale, method="trf", max_nfev=max_nfev,
+                             xtol=1e-3, ftol=1e-4, gtol=1e-8)
 
-    res = least_squares(ev.fun, pset.x0, jac=jac, bounds=(pset.lo, pset.hi),
-                        x_scale=pset.scale, method="trf", max_nfev=max_nfev,
-                        xtol=1e-3, ftol=1e-4, gtol=1e-8)
+    # a grouped fit: grouped Jacobians to its own end point, then the full-Jacobian fit from
+    # there (calib/jacobian.py: the grouped one's optimum is not the full one's where the
+    # hull couples the arms; its first Jacobian is the full one at the grouped end point)
+    stages = [Jacobians(ev, "grouped")] if jacobian == "grouped" else []
+    stages.append(Jacobians(ev, "fd" if jacobian == "grouped" else jacobian, every))
+    x, nfev, ends = pset.x0, 0, []
+    for jacs in stages:
+        res = solve(x, jacs, max_nfev)
+        x, nfev = res.x, nfev + int(res.nfev)
+        ends.append(res.x)
     runs = ev.runs
-    x, steps = res.x, []
-    if jacobian == "grouped":
-        x, J, steps, n_full = refine(ev, res.x, log)
-    else:
-        n_full = int(ev.runs > runs)
-        J = ev.jac(x)            # full, for the intervals (cached when the last one was here)
+    J = ev.jac(x)                # full, for the intervals (cached when the last one was here)
     r = ev.fun(x)
     blocks = ev.blocks(r)
     sig, half, ok, reason, corr, sv, sens, s = uncertainty(J, r, pset.scale, pset.resolution,
                                                            pset.names, blocks)
+    with np.errstate(invalid="ignore"):
+        offset = float(np.max(np.abs(ends[0] - x)[ok] / sig[ok])) \
+            if jacobian == "grouped" and ok.any() else float("nan")
     return Fit(pset.names, pset.x0, x, sig, half, ok, reason, corr, sv, sens, s,
                serial_inflation(blocks)[1],
                float(np.sqrt(np.mean(r0 ** 2))), float(np.sqrt(np.mean(r ** 2))), r.size,
-               int(res.nfev), ev.runs, time.perf_counter() - t0, res.message, ev.cpu_s,
-               ev.simulated_s, jacs.full + n_full, jacs.updates, jacs.grouped, steps, res.x)
-
-
-REFINE_SIGMA = 0.1        # a Gauss-Newton step below this many sigma of every parameter: done
-REFINE_STEPS = 4
-
-
-def refine(ev, x, log=print):
-    """The end of a grouped fit: the full forward-difference Jacobian J at its end point x,
-    then Gauss-Newton steps with that J over the identifiable parameters (the others are held:
-    the data do not fix them) while a step moves some parameter by more than REFINE_SIGMA of
-    its sigma and lowers the cost. The optimum of the grouped fit is where the grouped
-    Jacobian's gradient J_g^T r vanishes, the full one's only where the hull's coupling (the
-    entries J_g neglects) is nil or the residuals are; these steps move it to the full
-    Jacobian's optimum. If they moved some parameter by more than its finite-difference step
-    (STEP_FRACTION of its scale) in all, J is taken afresh there (and the steps repeated):
-    within one step the Jacobian's change is within the forward difference's own truncation
-    error, so the intervals come from a full Jacobian as good as one taken at the estimate.
-    Returns (x, J, step sizes in sigma: the largest over the parameters, one per step tried,
-    the first being the grouped optimum's distance from the full one's; full Jacobians taken)."""
-    pset = ev.pset
-    J, r, x_j = ev.jac(x), ev.fun(x), np.array(x, float)
-    n_full = 1
-    sizes = []
-    for _ in range(REFINE_STEPS):
-        sig, _, ok = uncertainty(J, r, pset.scale, pset.resolution, pset.names)[:3]
-        if not ok.any():
-            break
-        Js = J[:, ok] * pset.scale[ok]
-        dx = np.zeros_like(x)
-        dx[ok] = np.linalg.lstsq(Js, -r, rcond=None)[0] * pset.scale[ok]
-        xn = np.clip(x + dx, pset.lo, pset.hi)
-        size = float(np.max(np.abs(xn - x)[ok] / sig[ok]))
-        sizes.append(size)
-        if size <= REFINE_SIGMA:
-            break
-        rn = ev.fun(xn)
-        log(f"[calibrate] full-Jacobian step of {size:.2g} sigma: RMS "
-            f"{np.degrees(np.sqrt(np.mean(r ** 2))):.4f} -> {np.degrees(np.sqrt(np.mean(rn ** 2))):.4f} deg")
-        if rn @ rn >= r @ r:
-            break
-        x, r = xn, rn
-        if np.any(np.abs(x - x_j) > STEP_FRACTION * pset.scale):
-            J, x_j = ev.jac(x), np.array(x)
-            n_full += 1
-    return x, J, sizes, n_full
+               nfev, ev.runs, time.perf_counter() - t0, res.message, ev.cpu_s,
+               ev.simulated_s, stages[-1].full + int(ev.runs > runs), stages[-1].updates,
+               stages[0].grouped, ends[0], offset)
 
 
 def calibrated_x(pset: ParamSet, fit: Fit):

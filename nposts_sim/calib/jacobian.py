@@ -19,9 +19,11 @@ entries of each column (a wheel's parameter moves the other arms through the hul
 adds to each entry the same-group wheels' effect on that arm (J_g[i, j] = sum_{k in G(j)}
 J[i, k] h_k / h_j to first order). On a problem without that coupling it equals the full
 forward-difference Jacobian exactly (test/calib/test_grouped_jacobian.py); on the rig the
-coupling is measured (`coupling`, benchmarks/bench_calib_grouped.py, docs/calibration.md).
-The fit therefore ends with a full Jacobian (calib/fit.py: intervals, and Gauss-Newton steps
-with it until the step is below a tenth of every interval's sigma), never with a grouped one.
+coupling is measured (`coupling`, benchmarks/bench_calibration.py, docs/calibration.md).
+Measured: that coupling is not weak on the reference rig (the wheels stand on the posts, so
+an arm's angle follows the hull's pose, which every wheel's parameters move): most of a
+column lies off its arm. A grouped fit is therefore a first stage only; the full-Jacobian fit
+continues from its end point (calib/fit.py), and the intervals are a full Jacobian's.
 """
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
 """Grouped (coloured) finite-difference Jacobians (calib/jacobian.py): exact where a wheel's
 parameters act on its own arm only, the rig's hull coupling measured against the full one, and
-a grouped fit that ends at the full-Jacobian fit's optimum (calib/fit.py refine)."""
+a grouped fit that ends at the full-Jacobian fit's optimum (calib/fit.py: the full-Jacobian
+fit continues from the grouped stage's end point)."""
 import numpy as np
 
 from nposts_sim.calib.fit import Evaluator, calibrate
@@ -89,20 +90,20 @@ def test_on_the_rig_the_grouped_columns_are_the_sums_of_their_groups_full_column
 
 def test_grouped_fit_on_the_twin_ends_at_the_full_fits_optimum(bags, truth):
     """Stiffness of L1 and L2 and damping of L1 on the bolted twin (4 s bag; truths L1 1.06 /
-    0.85, L2 1): the grouped fit (groups [stiffness L1, L2], [damping L1]), ended by
-    full-Jacobian Gauss-Newton steps, recovers the truths within the recovery test's tolerance
-    (twice the 95 % half-width) and lands within 0.3 sigma of the full-Jacobian fit's estimate
-    (the end steps stop below REFINE_SIGMA = 0.1 sigma; the fd fit stops at its own xtol,
-    1e-3 of the scales, about 0.3 sigma here)."""
+    0.85, L2 1): the grouped fit (groups [stiffness L1, L2], [damping L1]) followed by the
+    full-Jacobian fit from its end point recovers the truths within the recovery test's
+    tolerance (twice the 95 % half-width) and lands within 0.3 sigma of the full-Jacobian
+    fit's estimate from the start (both stop at the optimiser's xtol, 1e-3 of the scales,
+    about 0.2 sigma here), with the same intervals (5 %: Jacobians at points that close)."""
     pset = ParamSet(BASE, parse_names("stiffness:L[12],damping:L1"))
     tru = np.array([truth.get(n, 1.0) for n in pset.names])
     with Engine(workers=0) as eng:
         fd = calibrate(pset, [bags["quiet"]], eng, log=lambda m: None)
         gr = calibrate(pset, [bags["quiet"]], eng, log=lambda m: None, jacobian="grouped")
-    assert gr.grouped >= 1 and gr.jacobians >= 1 and gr.refine_sigma[-1] <= 0.1
+    assert gr.grouped >= 1 and gr.jacobians >= 1
     assert np.all(gr.identifiable), gr.reason
     assert np.all(np.abs(gr.x - tru) <= 2.0 * gr.half95), (gr.x, gr.half95)
     assert np.all(np.abs(gr.x - fd.x) <= 0.3 * gr.sigma), (gr.x - fd.x) / gr.sigma
     np.testing.assert_allclose(gr.half95, fd.half95, rtol=0.05)
     print("fd", fd.runs, "runs,", fd.jacobians, "J; grouped", gr.runs, "runs,", gr.grouped,
-          "grouped J,", gr.jacobians, "full J; end steps (sigma)", gr.refine_sigma)
+          "grouped J,", gr.jacobians, "full J; grouped end point", gr.grouped_offset, "sigma off")
