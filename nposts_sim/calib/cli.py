@@ -138,8 +138,8 @@ def add_parser(sub, name="calibrate", helptext=None):
     p.add_argument("--jacobian", choices=("fd", "broyden", "grouped"), default="fd",
                    help="full finite differences at every iterate (default), Broyden updates "
                         "between full ones, or grouped differences (one parameter of every "
-                        "wheel per run, each arm's own columns; full-Jacobian steps at the end); "
-                        "the intervals always from a full one")
+                        "wheel per run, each arm's own columns) as a first stage, then the full "
+                        "one's fit from there; the intervals always from a full one")
     p.add_argument("--jacobian-every", type=int, default=3,
                    help="with --jacobian broyden: a full Jacobian every K-th iterate (and after "
                         "a rejected step)")
