@@ -262,7 +262,7 @@ def calibrate(pset: ParamSet, bags, engine, max_nfev=20, log=print, settle="cold
                float(np.sqrt(np.mean(r0 ** 2))), float(np.sqrt(np.mean(r ** 2))), r.size,
                nfev, ev.runs, time.perf_counter() - t0, res.message, ev.cpu_s,
                ev.simulated_s, stages[-1].full + int(ev.runs > runs), stages[-1].updates,
-               stages[0].grouped, ends[0], offset)
+               stages[0].grouped, ends[0] if jacobian == "grouped" else None, offset)
 
 
 def calibrated_x(pset: ParamSet, fit: Fit):
