@@ -37,6 +37,7 @@ pans:
   # the values above: x = pivot_x - length cos(rest) (1.9492597 .. -1.9507403 m), y = pivot_y,
   # plate top (undeflected) z = pivot_z - length sin(rest) - wheel radius = -1.0025 m.
   # source: reference-rig "Posts and dishpans" (stations 1,3,4,6 stops + rails; 2,5 flat); paper s7
+  # (one list for both sides; sides that differ: kinds: {left: [...], right: [...]})
   kinds: [stops, flat, stops, stops, flat, stops]
   # source: reference-rig "Posts and dishpans" (steel plate 0.90 m (x) by 0.40 m (y))
   size_x_m: 0.90
@@ -52,6 +53,8 @@ pans:
   rail_offset_y_m: 0.17                   # rails at y = +-0.17 m from the pan centre line
 
 envelope:
+  # every post's limits; a rig whose posts differ (a 7-post rig's aero actuators) overrides
+  # any of them per post: `posts: {L1: {stroke_m: 0.10, speed_mps: 0.5}}` (rig/layout.py)
   # source: reference-rig "Posts and dishpans" (post envelope, lab rig safety limits)
   stroke_m: 0.150                         # +-150 mm about mid-stroke (zero command)
   speed_mps: 1.0
