@@ -6,8 +6,10 @@ each bag's window (the comparator's RMS error is their RMS). scipy.optimize.leas
 minimises their sum of squares. The Jacobian is by forward differences (step STEP_FRACTION of
 each parameter's scale, backwards at an upper bound): one model run per parameter, all of
 them submitted to the engine at once (nposts_sim/engine.py); evaluations are cached by x.
-Options (docs/calibration.md): rank-one Broyden updates between full Jacobians
-(calib/jacobian.py), and trials settled from the base scene's settled state (rig/settle.py).
+Options (docs/calibration.md): rank-one Broyden updates between full Jacobians, or grouped
+(coloured) Jacobians that perturb one parameter of every wheel per run and read each arm's own
+columns, as a first stage followed by the full-Jacobian fit from its end point
+(calib/jacobian.py); and trials settled from the base scene's settled state (rig/settle.py).
 
 At the optimum x*, with J the Jacobian there, m residuals and n parameters:
   s^2 = |r|^2 / (m - n)                     residual variance
@@ -37,7 +39,7 @@ from scipy.optimize import least_squares
 from nposts_sim.errors import InputError, NpostsError
 
 from .evaluate import measured, simulate_bags
-from .jacobian import Jacobians
+from .jacobian import Jacobians, grouped
 from .params import STEP_FRACTION, ParamSet
 
 Z95 = 1.959963984540054
@@ -106,14 +108,28 @@ class Evaluator:
         self.points.append(np.asarray(x, float).tobytes())
         return self.residuals([x])[0]
 
-    def jac(self, x):
-        x = np.asarray(x, float)
+    def steps(self, x):
+        """Forward-difference steps: STEP_FRACTION of the scales, backwards at an upper bound."""
         h = STEP_FRACTION * self.pset.scale
-        up = x + h > self.pset.hi
-        h = np.where(up, -h, h)
+        return np.where(np.asarray(x, float) + h > self.pset.hi, -h, h)
+
+    @property
+    def row_arm(self):
+        """The arm (post index) of every residual row."""
+        return np.concatenate([np.tile(np.arange(m.shape[1]), m.shape[0]) for _, m in self.meas])
+
+    def jac(self, x):
+        """The full forward-difference Jacobian: n + 1 model runs, submitted at once."""
+        x = np.asarray(x, float)
+        h = self.steps(x)
         pts = [x] + [x + np.eye(x.size)[j] * h[j] for j in range(x.size)]
         rs = self.residuals(pts)
         return np.column_stack([(rs[j + 1] - rs[0]) / h[j] for j in range(x.size)])
+
+    def grouped_jac(self, x):
+        """The grouped (coloured) forward-difference Jacobian, calib/jacobian.py: one model
+        run per group (4 for 4 kinds x 12 wheels) + the base."""
+        return grouped(self.residuals, x, self.steps(x), self.pset.param_arm, self.row_arm)
 
 
 class Fit(NamedTuple):
@@ -140,6 +156,9 @@ class Fit(NamedTuple):
     simulated_s: float = 0.0  # the model runs' simulated time (settles and bags)
     jacobians: int = 0        # full finite-difference Jacobians (the final one included)
     updates: int = 0          # Broyden updates
+    grouped: int = 0          # grouped (coloured) Jacobians
+    x_grouped: np.ndarray = None   # a grouped fit's first stage's end point
+    grouped_offset: float = float("nan")   # its distance from the estimate, in sigma (largest)
 
 
 def serial_inflation(blocks):
@@ -195,38 +214,55 @@ def uncertainty(J, r, scale, resolution, names, blocks=None):
 
 
 def calibrate(pset: ParamSet, bags, engine, max_nfev=20, log=print, settle="cold",
-              jacobian="fd", every=3):
+              jacobian="fd", every=3, ev=None):
     """The fit (class Fit). settle: Evaluator's; jacobian / every: calib/jacobian.py's. The
-    intervals are from a full finite-difference Jacobian at the optimum whatever `jacobian`."""
-    ev = Evaluator(pset, bags, engine, settle=settle)
-    jacs = Jacobians(ev, jacobian, every)
+    intervals are from a full finite-difference Jacobian at the optimum whatever `jacobian`.
+    ev: an Evaluator to use (its cache and counts then stay with the caller)."""
+    ev = ev or Evaluator(pset, bags, engine, settle=settle)
     t0 = time.perf_counter()
     r0 = ev.fun(pset.x0)
     it = {"n": 0}
 
-    def jac(x):
-        it["n"] += 1
-        full = jacs.full
-        J = jacs(x)
-        rms = float(np.sqrt(np.mean(ev.residuals([x])[0] ** 2)))
-        log(f"[calibrate] Jacobian {it['n']} ({'full' if jacs.full > full else 'Broyden'}): "
-            f"RMS {np.degrees(rms):.4f} deg, {ev.runs} runs, {time.perf_counter() - t0:.0f} s")
-        return J
+    def solve(x0, jacs, max_nfev):
+        def jac(x):
+            it["n"] += 1
+            full = jacs.full
+            J = jacs(x)
+            how = "grouped" if jacs.kind == "grouped" else \
+                ("full" if jacs.full > full else "Broyden")
+            rms = float(np.sqrt(np.mean(ev.residuals([x])[0] ** 2)))
+            log(f"[calibrate] Jacobian {it['n']} ({how}): RMS {np.degrees(rms):.4f} deg, "
+                f"{ev.runs} runs, {time.perf_counter() - t0:.0f} s")
+            return J
+        return least_squares(ev.fun, x0, jac=jac, bounds=(pset.lo, pset.hi),
+                             x_scale=pset.scale, method="trf", max_nfev=max_nfev,
+                             xtol=1e-3, ftol=1e-4, gtol=1e-8)
 
-    res = least_squares(ev.fun, pset.x0, jac=jac, bounds=(pset.lo, pset.hi),
-                        x_scale=pset.scale, method="trf", max_nfev=max_nfev,
-                        xtol=1e-3, ftol=1e-4, gtol=1e-8)
+    # a grouped fit: grouped Jacobians to its own end point, then the full-Jacobian fit from
+    # there (calib/jacobian.py: the grouped one's optimum is not the full one's where the
+    # hull couples the arms; its first Jacobian is the full one at the grouped end point)
+    stages = [Jacobians(ev, "grouped")] if jacobian == "grouped" else []
+    stages.append(Jacobians(ev, "fd" if jacobian == "grouped" else jacobian, every))
+    x, nfev, ends = pset.x0, 0, []
+    for jacs in stages:
+        res = solve(x, jacs, max_nfev)
+        x, nfev = res.x, nfev + int(res.nfev)
+        ends.append(res.x)
     runs = ev.runs
-    J = ev.jac(res.x)            # full, for the intervals (cached when the last one was here)
-    r = ev.fun(res.x)
+    J = ev.jac(x)                # full, for the intervals (cached when the last one was here)
+    r = ev.fun(x)
     blocks = ev.blocks(r)
     sig, half, ok, reason, corr, sv, sens, s = uncertainty(J, r, pset.scale, pset.resolution,
                                                            pset.names, blocks)
-    return Fit(pset.names, pset.x0, res.x, sig, half, ok, reason, corr, sv, sens, s,
+    with np.errstate(invalid="ignore"):
+        offset = float(np.max(np.abs(ends[0] - x)[ok] / sig[ok])) \
+            if jacobian == "grouped" and ok.any() else float("nan")
+    return Fit(pset.names, pset.x0, x, sig, half, ok, reason, corr, sv, sens, s,
                serial_inflation(blocks)[1],
                float(np.sqrt(np.mean(r0 ** 2))), float(np.sqrt(np.mean(r ** 2))), r.size,
-               int(res.nfev), ev.runs, time.perf_counter() - t0, res.message, ev.cpu_s,
-               ev.simulated_s, jacs.full + (ev.runs > runs), jacs.updates)
+               nfev, ev.runs, time.perf_counter() - t0, res.message, ev.cpu_s,
+               ev.simulated_s, stages[-1].full + int(ev.runs > runs), stages[-1].updates,
+               stages[0].grouped, ends[0] if jacobian == "grouped" else None, offset)
 
 
 def calibrated_x(pset: ParamSet, fit: Fit):
