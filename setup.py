@@ -37,7 +37,8 @@ setup(
             "comparator_node = nposts_sim.nodes.comparator_node:main",
         ],
         # plug-ins of the scene loader (nposts_sim/scene/registry.py)
-        "nposts_sim.scene_sections": ["rig = nposts_sim.rig.vehicle:expand_rig"],
+        "nposts_sim.scene_sections": ["rig = nposts_sim.rig.vehicle:expand_rig",
+                                      "track_chain = nposts_sim.track.chain:expand_track_chain"],
         "nposts_sim.scene_defaults": ["contact = nposts_sim.rig.vehicle:contact_defaults"],
     },
 )

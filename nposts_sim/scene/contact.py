@@ -7,8 +7,8 @@ the data sheet's rules (wheel_pan_parameters) unless given.
 import numpy as np
 
 from nposts_sim.core import model as M
-from nposts_sim.core.contact import (PanGeometry, dishpan, make_contact, wheel_pan_parameters, wheel_points,
-                                     wheel_tread)
+from nposts_sim.core.contact import (PanGeometry, dishpan, make_contact, patch_parameters, patch_points,
+                                     profile_strips, wheel_pan_parameters, wheel_points, wheel_tread)
 
 from . import registry
 from .checks import Reader
@@ -34,6 +34,9 @@ def parse_contact(data, bodies, source=None):
 
     out["masters"] = []
     for m in r.items("masters"):
+        if m.has("patch"):
+            out["masters"].append(_patch_master(m, body))
+            continue
         w = m.mapping("wheel")
         out["masters"].append({
             "name": m.string("name"), "body": body(m), "radius": w.number("radius", positive=True),
@@ -50,6 +53,9 @@ def parse_contact(data, bodies, source=None):
     ds, ds_pan = dflt["pair"], dflt["pan"]
     out["slaves"] = []
     for s in r.items("slaves"):
+        if s.has("profile"):
+            out["slaves"].append(_profile_slave(s, body))
+            continue
         g = s.mapping("pan", {})
         pan = PanGeometry(**{k: g.number(k, getattr(ds_pan, k), positive=True) for k in PanGeometry._fields})
         g.done()
@@ -85,6 +91,43 @@ def parse_contact(data, bodies, source=None):
     return out
 
 
+def _patch_master(m, body):
+    """A flat grid of points on a body (a track shoe's ground face), geometry.patch_points."""
+    g = m.mapping("patch")
+    out = {"name": m.string("name"), "body": body(m), "kind": "patch",
+           "size_x": g.number("size_x", positive=True), "size_y": g.number("size_y", positive=True),
+           "n_x": g.integer("points_x", lo=1, hi=10000), "n_y": g.integer("points_y", lo=1, hi=10000),
+           "z": g.number("z", 0.0)}
+    g.done()
+    m.done()
+    return out
+
+
+def _profile_slave(s, body):
+    """Ground from a profile polyline z(x) swept across y (geometry.profile_strips)."""
+    g = s.mapping("profile")
+    x = g.array("x", min_len=2)
+    z = g.array("z", min_len=2)
+    if len(z) != len(x):
+        g.fail("z", f"expected {len(x)} values (one per x), got {len(z)}")
+    if np.any(np.diff(x) < 0):
+        g.fail("x", "must not decrease")
+    if np.any(np.hypot(np.diff(x), np.diff(z)) <= 0):
+        g.fail("x", "two consecutive points coincide")
+    out = {"name": s.string("name"), "body": body(s), "kind": "profile", "x": x, "z": z,
+           "width": g.number("width", positive=True), "y": g.number("y", 0.0),
+           "n_y": g.integer("strips_across", 1, lo=1, hi=1000)}
+    g.done()
+    s.done()
+    return out
+
+
+def _surface(s):
+    if s.get("kind") == "profile":
+        return profile_strips(s["x"], s["z"], s["width"], s["y"], s["n_y"])
+    return dishpan(s["dishpan"], s["pan"])
+
+
 def build_contact(spec, B, limit, mobility, flags):
     """Contact builder hook for scene.build.build()."""
     c = parse_contact(spec["contact"], spec["bodies"], spec.get("source"))
@@ -93,6 +136,10 @@ def build_contact(spec, B, limit, mobility, flags):
     friction = "contact_friction" in spec["effects"]
     masters = []
     for m in c["masters"]:
+        if m.get("kind") == "patch":
+            pts, area = patch_points(m["size_x"], m["size_y"], m["n_x"], m["n_y"], m["z"])
+            masters.append({"body": B.index[m["body"]], "points": pts, "area": area})
+            continue
         # lower_arc_deg < 360: spatial points on the lower arc (they stay below the wheel
         # centre while it spins, core/contact/kernel.py "Spatial points"); 360: the whole tyre,
         # points on the wheel body turning with it
@@ -107,18 +154,18 @@ def build_contact(spec, B, limit, mobility, flags):
         else:
             pts, area = wheel_points(m["radius"], m["width"], m["n_circ"], m["n_width"], arc=arc)
             masters.append({"body": B.index[m["body"]], "points": pts, "area": area, "spatial": spatial})
-    slaves = [{"body": B.index[s["body"]], "surface": dishpan(s["dishpan"], s["pan"])} for s in c["slaves"]]
+    slaves = [{"body": B.index[s["body"]], "surface": _surface(s)} for s in c["slaves"]]
     dflt = c["defaults"]
     pairs = []
     info = []
     for p in c["pairs"]:
         m = c["masters"][p["master"]]
-        par = wheel_pan_parameters(n_circ=m["n_circ"], n_width=m["n_width"], radius=m["radius"],
-                                   width=m["width"], deflection=dflt["deflection"],
-                                   zeta=dflt["damping_ratio"], s_p=dflt["separation_damping"],
-                                   mu=dflt["friction_coefficient"], stick=dflt["stick"],
-                                   load=dflt["load"], mass=dflt["mass"],
-                                   spatial=m["arc_deg"] < 360.0, strips=m["tread"] == "strips")
+        rule = dict(deflection=dflt["deflection"], zeta=dflt["damping_ratio"], s_p=dflt["separation_damping"],
+                    mu=dflt["friction_coefficient"], stick=dflt["stick"], load=dflt["load"], mass=dflt["mass"])
+        par = patch_parameters(area=m["size_x"] * m["size_y"], **rule) if m.get("kind") == "patch" else \
+            wheel_pan_parameters(n_circ=m["n_circ"], n_width=m["n_width"], radius=m["radius"],
+                                 width=m["width"], spatial=m["arc_deg"] < 360.0,
+                                 strips=m["tread"] == "strips", **rule)
         par["k_p"] *= dflt["stiffness_scale"]
         par["v_s"] = dflt["slip_speed"]
         for k in PAIR_KEYS:
@@ -139,7 +186,7 @@ def _add_limit(limit, B, mobility, masters, slaves, pair, par, m):
     """Normal penalty (k_p S0, c_p S0) along z at the wheel's bottom, asperity spring k_a S0
     and Coulomb slope mu N / v_s tangentially (N = 2 x static load for dynamic loading)."""
     bm = masters[pair["master"]]["body"]
-    r = np.array([0.0, 0.0, -m["radius"]])
+    r = np.array([0.0, 0.0, m["z"] if m.get("kind") == "patch" else -m["radius"]])
     W = mobility(bm, r)
     n = np.array([0.0, 0.0, 1.0])
     t = np.array([1.0, 0.0, 0.0])

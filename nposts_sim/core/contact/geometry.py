@@ -108,6 +108,41 @@ def plate(cx, cy, z, lx, ly, nx=1, ny=1, tag=TAG_PLATE):
     return make_surface(verts, polys, np.tile([0.0, 0.0, 1.0], (len(polys), 1)), tag)
 
 
+def profile_strips(x, z, width, y=0.0, n_y=1, tag=TAG_PLATE):
+    """Ground from a profile z(x): the polyline (x_i, z_i) swept across y in y +- width/2, one
+    quad per segment and across-strip (n_y strips), outward normal (-dz, 0, dx)/|.| (up for a
+    rising x; a vertical riser of a step faces -x, a falling wall +x). x must not decrease
+    (equal neighbours: a vertical wall); segments of zero length are refused.
+    """
+    x, z = np.asarray(x, float).reshape(-1), np.asarray(z, float).reshape(-1)
+    if len(x) != len(z) or len(x) < 2:
+        raise ValueError("profile: x and z need the same length >= 2")
+    dx, dz = np.diff(x), np.diff(z)
+    if np.any(dx < 0) or np.any(np.hypot(dx, dz) <= 0):
+        raise ValueError("profile: x must not decrease and no segment may have zero length")
+    ys = y + np.linspace(-0.5 * width, 0.5 * width, n_y + 1)
+    verts = np.array([[xi, yj, zi] for xi, zi in zip(x, z) for yj in ys])
+    vid = lambda i, j: i * (n_y + 1) + j  # noqa: E731
+    polys, normals = [], []
+    for i in range(len(x) - 1):
+        n = np.array([-dz[i], 0.0, dx[i]]) / np.hypot(dx[i], dz[i])
+        for j in range(n_y):
+            polys.append([vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)])
+            normals.append(n)
+    return make_surface(verts, polys, normals, tag)
+
+
+def patch_points(size_x, size_y, n_x, n_y, z=0.0):
+    """A rectangular grid of n_x by n_y points on the plane z of a body frame, centred on its
+    axis, each at the centre of its cell; tributary area size_x size_y / (n_x n_y).
+    Returns pts (n_x n_y, 3), area (n_x n_y,)."""
+    xs = -0.5 * size_x + (np.arange(n_x) + 0.5) * size_x / n_x
+    ys = -0.5 * size_y + (np.arange(n_y) + 0.5) * size_y / n_y
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    pts = np.stack([X, Y, np.full_like(X, z)], axis=-1).reshape(-1, 3)
+    return pts, np.full(len(pts), size_x * size_y / (n_x * n_y))
+
+
 def cylinder_stop(x_c, z_c, radius, length_y, n_facets, tag=TAG_STOP):
     """Upper half of a horizontal cylinder (axis along y through (x_c, z_c), y in +-length_y/2).
 
