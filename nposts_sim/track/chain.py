@@ -3,8 +3,9 @@ penalty pins about y, each a contact master (a grid of points on its ground face
 terrain (track/terrain.py), under gravity. Data: config/track.yaml (or `file:`), each value
 overridable in the section. docs/track.md.
 
-Shoe i (0-based) is a box pitch x width x thickness centred at x = start + i pitch, its ground
-face `clearance` above the highest terrain under it; pin i joins shoe i and i+1 at
+Shoe i (0-based) is a box pitch x width x thickness centred at x = start + i pitch; the chain
+starts straight and level, every ground face `clearance` above the highest terrain under the
+chain (dropped flat); pin i joins shoe i and i+1 at
 x = start + (i + 1/2) pitch on the shoes' mid-plane. The world is the terrain's body
 (`ground`, fixed).
 """
@@ -57,18 +58,17 @@ def expand_track_chain(section, source=None):
     names = shoe_names(n)
     bodies = [{"name": "ground", "fixed": True}]
     masters, pairs = [], []
-    zc = []
+    # dropped flat: every ground face `clearance` above the highest terrain under the chain
+    z = max_height(tx, tz, start - 0.5 * pitch, start + (n - 0.5) * pitch) + clearance + 0.5 * thick
     for i, name in enumerate(names):
         x = start + i * pitch
-        z = max_height(tx, tz, x - 0.5 * pitch, x + 0.5 * pitch) + clearance + 0.5 * thick
-        zc.append(z)
         bodies.append({"name": name, "mass": mass, "inertia": inertia, "position": [x, 0.0, z]})
         masters.append({"name": name, "body": name,
                         "patch": {"size_x": pitch, "size_y": width, "points_x": nx, "points_y": ny,
                                   "z": -0.5 * thick}})
         pairs.append({"master": name, "slave": "terrain"})
     joints = [{"name": f"pin{i + 1}", "type": "revolute", "body1": names[i], "body2": names[i + 1],
-               "point": [start + (i + 0.5) * pitch, 0.0, 0.5 * (zc[i] + zc[i + 1])], "axis": [0, 1, 0],
+               "point": [start + (i + 0.5) * pitch, 0.0, z], "axis": [0, 1, 0],
                "stiffness": k_pin, "span": span} for i in range(n - 1)]
     contact = {
         "masters": masters,
