@@ -33,7 +33,7 @@ def terrain_profile(r):
         return np.array([x0, x1]), np.zeros(2)
     if kind == "iso8608":
         c = r.string("road_class", "c", choices=ROAD_CLASSES)
-        seed = r.integer("seed", 1, lo=0)
+        seed = r.integer("seed", 1, lo=0, hi=2 ** 32 - 1)
         x = np.linspace(x0, x1, int(np.ceil(length / spacing)) + 1)
         h, _, _ = iso8608_profile(c, seed, length)(x - x0)
         return x, h - h[0]
