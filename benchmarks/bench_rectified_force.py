@@ -7,67 +7,26 @@ freely (I = 3.6 kg m^2, the data sheet's, spin integrated from the contact's mom
 phase with the velocity stands for the damper's share of the load, a load in phase with the
 position for the spring's. A fore-aft force that depends only on the load and the direction
 of rolling would average to zero over a cycle whose load is in phase with the position (each
-position is passed both ways under the same load). Default tread (points 144 x 4), contact data of
-the data sheet; the slip speed varied alone, then the tread (point counts, strips) alone, and a constant load. One contact pass per step (dt 1e-4 s), committing;
-mean over cycles 2-4. About 1 min.
+position is passed both ways under the same load). The probe: nposts_sim/rig/wheel_probe.py.
+Default tread (points 144 x 4), contact data of the data sheet; the slip speed varied alone,
+then the tread (point counts, strips) alone, and a constant load. One contact pass per step
+(dt 1e-4 s), committing; mean over cycles 2-4. About 1 min.
 
     ./nposts.sh python benchmarks/bench_rectified_force.py
 """
-import sys
-from pathlib import Path
-
 import numpy as np
 
 from _util import save
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "test" / "core" / "contact"))
-from conftest import DATA  # noqa: E402  (the data sheet's contact values, as the contact tests take them)
+from nposts_sim.rig.wheel_probe import rolled_back_and_forth
 
-from nposts_sim.core.contact import (contact_pass, make_contact, plate, wheel_pan_parameters,  # noqa: E402
-                                     wheel_points, wheel_tread)
-
-KEYS = ("k_p", "c_p", "s_p", "mu", "k_a", "v_s", "d_max")
-R0, W0 = DATA["radius"], DATA["width"]
 PHASES = (("load in phase with the position", 0.0), ("load in phase with the velocity", np.pi / 2),
           ("load against the velocity", -np.pi / 2))
 
 
-def master(tread, n_circ, n_width):
-    """The wheel's contact master: plain points or tread strips (core/contact/kernel.py)."""
-    if tread == "strips":
-        t = wheel_tread(R0, W0, n_circ, n_width)
-        return dict(body=0, points=t["points"], area=t["area"], shift=t["shift"], half=t["half"])
-    p, a = wheel_points(R0, W0, n_circ, n_width)
-    return dict(body=0, points=p, area=a)
-
-
-def run(v_s, A=0.015, f=1.0, d0=0.010, B=0.003, phase=0.0, cycles=4, dt=1e-4, n_circ=144, n_width=4,
-        tread="points"):
-    """(mean Fx, mean Fz, Fx p-p) over cycles 2..cycles, N."""
-    par = wheel_pan_parameters(**dict(DATA, n_circ=n_circ, n_width=n_width), strips=tread == "strips")
-    pr = {k: par[k] for k in KEYS}
-    pr.update(master=0, slave=0, v_s=v_s)
-    cm, cs = make_contact([master(tread, n_circ, n_width)],
-                          [dict(body=-1, surface=plate(0.3, 0, 0, 2.0, 1.0))], [pr])
-    w = 2 * np.pi * f
-    inertia = 3.6
-    th, om = 0.0, A * w / (R0 - d0 / 3)
-    n = int(cycles / f / dt)
-    fx, fz = np.zeros(n), np.zeros(n)
-    for k in range(n):
-        t = k * dt
-        x, xd = A * np.sin(w * t), A * w * np.cos(w * t)
-        d, dd = d0 + B * np.sin(w * t + phase), B * w * np.cos(w * t + phase)
-        c, s = np.cos(th), np.sin(th)
-        R = np.array([[[c, 0, s], [0, 1, 0], [-s, 0, c]]])
-        F, T = np.zeros((1, 3)), np.zeros((1, 3))
-        contact_pass(cm, cs, np.array([[x, 0.0, R0 - d]]), R, np.array([[xd, 0.0, -dd]]),
-                     np.array([[0.0, om, 0.0]]), F, T, dt, True)
-        om += T[0, 1] / inertia * dt
-        th += om * dt
-        fx[k], fz[k] = F[0, 0], F[0, 2]
-    last = slice(int(1 / f / dt), n)
-    return float(fx[last].mean()), float(fz[last].mean()), float(np.ptp(fx[last]))
+def run(v_s, phase=0.0, B=0.003, **kw):
+    """(mean Fx, mean Fz, Fx p-p) of the probe (nposts_sim/rig/wheel_probe.py), N."""
+    return rolled_back_and_forth(slip_speed=v_s, phase=phase, sink_amplitude=B, **kw)
 
 
 def main():
