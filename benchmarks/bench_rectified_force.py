@@ -9,8 +9,9 @@ position for the spring's. A fore-aft force that depends only on the load and th
 of rolling would average to zero over a cycle whose load is in phase with the position (each
 position is passed both ways under the same load). The probe: nposts_sim/rig/wheel_probe.py.
 Default tread (points 144 x 4), contact data of the data sheet; the slip speed varied alone,
-then the tread (point counts, strips) alone, and a constant load. One contact pass per step
-(dt 1e-4 s), committing; mean over cycles 2-4. About 1 min.
+then the tread (point counts, strips) alone, and a constant load; then, on strips, the
+time step, the contact's parameters and the motion, one at a time. One contact pass per step
+(dt 1e-4 s), committing; mean over cycles 2-4. About 2 min.
 
     ./nposts.sh python benchmarks/bench_rectified_force.py
 """
@@ -51,6 +52,22 @@ def main():
                          "mean_fx_N": mfx, "mean_fz_N": mfz, "fx_pp_N": pfx})
             print(f"{tread} {n_circ} x {n_width}, slip speed 0.5 m/s, {label:32s}: mean Fx {mfx:+6.2f} N "
                   f"(Fx p-p {pfx:.0f} N)")
+    # one cause at a time on strips 144 x 4, the load in phase with the position
+    from nposts_sim.rig.vehicle import data_sheet_contact
+    from nposts_sim.core.contact import wheel_pan_parameters
+    par = wheel_pan_parameters(**data_sheet_contact(), strips=True)
+    base = dict(sink_amplitude=0.003, phase=0.0, tread="strips")
+    for label, over in (("as is", {}), ("dt / 2", {"dt": 5e-5}), ("normal damping c_p = 0", {"c_p": 0.0}),
+                        ("asperity spring k_a x 0.1", {"k_a": 0.1 * par["k_a"]}),
+                        ("asperity spring k_a x 10", {"k_a": 10 * par["k_a"]}),
+                        ("mu 0.3", {"mu": 0.3}), ("mu 1.2", {"mu": 1.2}),
+                        ("travel A 7.5 mm", {"amplitude": 0.0075}),
+                        ("sink variation B 1.5 mm", {"sink_amplitude": 0.0015}),
+                        ("0.5 Hz", {"freq_hz": 0.5})):
+        mfx = rolled_back_and_forth(**dict(base, **over))[0]
+        rows.append({"tread": "strips 144x4", "load": "in phase with the position", "varied": label,
+                     "mean_fx_N": mfx})
+        print(f"strips 144 x 4, load in phase with the position, {label:26s}: mean Fx {mfx:+6.2f} N")
     save("rectified_force", rows)
 
 

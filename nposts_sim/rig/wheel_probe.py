@@ -29,9 +29,10 @@ def _master(tread, radius, width, n_circ, n_width):
 
 def rolled_back_and_forth(amplitude=0.015, freq_hz=1.0, sink=0.010, sink_amplitude=0.003,
                           phase=0.0, cycles=4, dt=1e-4, n_circ=144, n_width=4, tread="points",
-                          slip_speed=None):
+                          slip_speed=None, **pair):
     """(mean Fx, mean Fz, Fx p-p) in N over cycles 2..cycles. slip_speed: the contact's
-    Coulomb saturation speed (m/s; None: the data sheet's)."""
+    Coulomb saturation speed (m/s; None: the data sheet's); pair: other contact parameters
+    (KEYS) replaced, e.g. k_a=0.0."""
     data = data_sheet_contact()
     radius, width = data["radius"], data["width"]
     inertia = float(vehicle_data()["road_wheel"]["inertia_kgm2"][1])
@@ -40,6 +41,10 @@ def rolled_back_and_forth(amplitude=0.015, freq_hz=1.0, sink=0.010, sink_amplitu
     pr.update(master=0, slave=0)
     if slip_speed is not None:
         pr["v_s"] = slip_speed
+    unknown = set(pair) - set(KEYS)
+    if unknown:
+        raise ValueError(f"unknown contact parameters {sorted(unknown)} (known: {KEYS})")
+    pr.update(pair)
     cm, cs = make_contact([_master(tread, radius, width, n_circ, n_width)],
                           [dict(body=-1, surface=plate(0.3, 0, 0, 2.0, 1.0))], [pr])
     w = 2 * np.pi * freq_hz
