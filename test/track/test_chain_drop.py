@@ -109,3 +109,32 @@ def test_rig_scene_has_nothing_of_the_track():
     assert all("wheel" in m and "patch" not in m for m in c["masters"])
     assert all("profile" not in s for s in c["slaves"])
     assert "track_chain" not in rig
+
+
+@pytest.mark.parametrize("terrain", [
+    {"profile": "bump", "at": 0.5, "height": 0.05, "length_x": 0.5},
+    {"profile": "ditch", "at": 0.5, "depth": 0.1, "ditch_width": 0.4},
+    {"profile": "iso8608", "road_class": "c", "seed": 1},
+    {"profile": "step", "at": 0.76, "height": -0.05},
+], ids=lambda t: t["profile"] + ("_down" if t.get("height", 1) < 0 else ""))
+def test_drop_on_every_profile_comes_to_rest_on_the_surface(terrain):
+    _, res, shoes = drop(terrain, 2.0)
+    # at rest 2 s after the drop (bound as for the step; measured 5e-6 .. 6e-4 m/s)
+    assert np.abs(res.v[-1, shoes]).max() < 5e-3
+    # energy balance within 0.02 through the edge impacts (measured 0.0024 .. 0.009)
+    assert np.abs(res.energy_ratio - 1.0).max() < 0.02
+    # no point sinks far: the 0.63 m/s impact on k_eff = 2.5e6 N/m goes 1.6 mm deep on a
+    # whole face, about 3x that on an edge; 5 mm during the drop (measured 2.0 .. 4.8 mm)
+    # and 1 mm at rest, where a shoe on an edge carries its share on a row of points
+    # (measured 0.21 .. 0.43 mm)
+    assert res.max_penetration.max() < 5e-3
+    assert res.max_penetration[-1] < 1e-3
+    z = res.x[-1, shoes, 2] - 0.5 * THICK
+    x = res.x[-1, shoes, 0]
+    if terrain["profile"] == "bump":          # a shoe rests on the crest (at + length_x / 2)
+        k = np.argmin(np.abs(x - 0.75))
+        assert z[k] == pytest.approx(0.05, abs=2e-3)
+    if terrain["profile"] == "ditch":         # 0.4 m wide, 2.6 pitches: a shoe reaches the bottom
+        assert z.min() == pytest.approx(-0.1, abs=1e-3)
+    if terrain["profile"] == "step":          # the step down: the far shoes on the lower level
+        np.testing.assert_allclose(z[x > 0.96], -0.05, atol=10 * D_STATIC)
