@@ -16,7 +16,7 @@ from nposts_sim.scene.checks import Reader
 
 from .terrain import max_height, terrain_profile
 
-G = 9.81   # m/s^2, the scene's gravity (set here, so the design rules and the scene agree)
+G = 9.81   # m/s^2, the gravity of the expanded scene (the tests' hand values use it)
 
 
 def track_data(path=None):

@@ -58,6 +58,11 @@ def wheel_pan_parameters(*, n_circ, n_width, radius, width, load, deflection, ze
     strips: tread strips (geometry.wheel_tread, kernel "Tread strips"): the strips' sums.
     """
     s1, s0, n0 = patch_sums(radius, n_circ, n_width, width, deflection, spatial=spatial, strips=strips)
+    return _rule(s1, s0, n0, load=load, zeta=zeta, mass=mass, s_p=s_p, mu=mu, stick=stick, d_max=d_max)
+
+
+def _rule(s1, s0, n0, *, load, zeta, mass, s_p, mu, stick, d_max):
+    """The pair parameters from the patch sums S1, S0 (wheel_pan_parameters' derivation)."""
     k_p = load / s1
     k_eff = k_p * s0
     c_eff = 2.0 * zeta * np.sqrt(k_eff * mass)
@@ -69,16 +74,9 @@ def wheel_pan_parameters(*, n_circ, n_width, radius, width, load, deflection, ze
 
 def patch_parameters(*, area, load, deflection, zeta, mass, s_p, mu, stick, d_max=0.05):
     """Per-unit-area parameters for a flat patch of points (geometry.patch_points) of total
-    area `area` on a flat surface, by the rules of wheel_pan_parameters with every point in
-    contact at the same depth: S0 = area, S1 = area deflection, so
-      k_p = W / (area deflection)   the patch carries W = load at depth `deflection`  (N/m^3)
-      k_eff = k_p area = W / deflection; c_p, k_a, v_s as for the wheel.
-    Returns the same keys as wheel_pan_parameters."""
-    s0, s1 = float(area), float(area) * deflection
-    k_p = load / s1
-    k_eff = k_p * s0
-    c_eff = 2.0 * zeta * np.sqrt(k_eff * mass)
-    k_a = mu * load / (stick * s0)
-    v_s = 0.5 * stick * np.sqrt(k_a * s0 / mass)
-    return dict(k_p=k_p, c_p=c_eff / s0, s_p=s_p, mu=mu, k_a=k_a, v_s=v_s, d_max=d_max,
-                k_eff=k_eff, c_eff=c_eff, S0=s0, S1=s1, n_contact=None, load=load)
+    area `area` on a flat surface, by wheel_pan_parameters' rule with every point in contact
+    at the same depth: S0 = area, S1 = area deflection, so k_p = W / (area deflection) (the
+    patch carries W = load at depth `deflection`), k_eff = W / deflection; c_p, k_a, v_s as
+    for the wheel. Returns the same keys as wheel_pan_parameters (n_contact None)."""
+    return _rule(float(area) * deflection, float(area), None, load=load, zeta=zeta, mass=mass,
+                 s_p=s_p, mu=mu, stick=stick, d_max=d_max)
