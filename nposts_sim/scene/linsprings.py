@@ -6,7 +6,7 @@ import numpy as np
 from nposts_sim.core.tables import cumulative_integral
 
 from .checks import MAX_COORD, body_ref
-from .springs import damped, damping, padded_table, spring_arrays, stops, table
+from .springs import damped, damping, load_curve, padded_table, spring_arrays, stops
 
 TYPE, EFFECT = "linear_spring", "linear_springs"
 
@@ -20,14 +20,7 @@ def parse(r, e, bodies):
     e["point1"] = r.array("point1", (3,), limit=MAX_COORD)
     e["point2"] = r.array("point2", (3,), limit=MAX_COORD)
     e["axis"] = r.array("axis", (3,), unit=True)
-    if r.has("force") and r.has("stiffness"):
-        r.fail("stiffness", "give either a force table or a linear stiffness, not both")
-    if r.has("force"):
-        e["force"] = table(r, "force", "travel", "force")
-    else:
-        k = r.number("stiffness", 0.0, nonneg=True)
-        s_free = r.number("free_length", 0.0)
-        e["force"] = (np.array([s_free - 1.0, s_free + 1.0]), np.array([k, -k]))
+    e["force"] = load_curve(r, "force", "travel", "force", "free_length")
     e["damping"] = damping(r, "rate", "force")
     e["stops"] = stops(r)
     return e

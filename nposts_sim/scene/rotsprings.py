@@ -8,7 +8,7 @@ from nposts_sim.core.tables import cumulative_integral
 from .beams import _perp
 from .checks import body_ref
 from .errors import SceneError
-from .springs import damped, damping, padded_table, spring_arrays, stops, table
+from .springs import damped, damping, load_curve, padded_table, spring_arrays, stops
 
 TYPE, EFFECT = "rotational_spring", "rotational_springs"
 
@@ -19,14 +19,7 @@ def parse(r, e, bodies):
     e["axis"] = r.array("axis", (3,), unit=True)
     e["angle"] = r.number("angle", 0.0)
     e["reference"] = r.array("reference", (3,), default=None)
-    if r.has("torque") and r.has("stiffness"):
-        r.fail("stiffness", "give either a torque table or a linear stiffness, not both")
-    if r.has("torque"):
-        e["torque"] = table(r, "torque", "angle", "torque")
-    else:
-        k = r.number("stiffness", 0.0, nonneg=True)
-        th_free = r.number("free_angle", 0.0)
-        e["torque"] = (np.array([th_free - 1.0, th_free + 1.0]), np.array([k, -k]))
+    e["torque"] = load_curve(r, "torque", "angle", "torque", "free_angle")
     e["damping"] = damping(r, "rate", "moment")
     e["damping_mode"] = r.string("damping_mode", "explicit", choices=("explicit", "implicit"))
     f = r.mapping("friction", None)

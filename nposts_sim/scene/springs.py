@@ -23,6 +23,19 @@ def table(r, key, xname, yname, *, nonneg_x=False, monotone_y=False):
     return x, y * scale
 
 
+def load_curve(r, key, xname, yname, free_key):
+    """A spring's load: the table `key` {xname, yname}, or a linear `stiffness` about
+    `free_key` (a two-point table through the free position with slope -stiffness); both
+    given is an error naming `stiffness`."""
+    if r.has(key) and r.has("stiffness"):
+        r.fail("stiffness", f"give either a {key} table or a linear stiffness, not both")
+    if r.has(key):
+        return table(r, key, xname, yname)
+    k = r.number("stiffness", 0.0, nonneg=True)
+    free = r.number(free_key, 0.0)
+    return np.array([free - 1.0, free + 1.0]), np.array([k, -k])
+
+
 def stops(r):
     """Optional `stops: {lower, upper, stiffness, damping}` (rotational: rad, linear: m)."""
     s = r.mapping("stops", None)

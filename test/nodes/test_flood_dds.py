@@ -39,6 +39,23 @@ DEPTH = 10_000        # rig_node's command reader history (nodes/_common.py COMM
 
 
 @pytest.mark.dds
+
+def start_holder(cmd, sent, stop):
+    """The holder: a HOLDER_HZ sine of HOLDER_M on every post, published at HOLDER_RATE on
+    `cmd` until `stop` is set; each command's time is appended to `sent`."""
+    def holder():
+        t0, k = time.monotonic(), 0
+        while not stop.is_set():
+            t = k / HOLDER_RATE
+            cmd.publish(msg_from_post_z(np.full(12, HOLDER_M * math.sin(2 * math.pi * HOLDER_HZ * t))))
+            sent.append(t)
+            k += 1
+            time.sleep(max(0.0, t0 + k / HOLDER_RATE - time.monotonic()))
+
+    th = threading.Thread(target=holder, daemon=True)
+    th.start()
+    return th
+
 def test_a_flood_from_a_second_process_never_takes_the_posts(tmp_path):
     # rig_bolted (no contact, RTF about 38 offline): the node's time goes to ROS, so the flood's
     # share shows, and realtime holds on a loaded 2-core machine. command_timeout_s 1 s: at
@@ -63,21 +80,8 @@ def test_a_flood_from_a_second_process_never_takes_the_posts(tmp_path):
         assert m is not None, proc.log()[-2000:]
         before = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
 
-        sent = []
-        stop = threading.Event()
-
-        def holder():
-            t0 = time.monotonic()
-            k = 0
-            while not stop.is_set():
-                t = k / HOLDER_RATE
-                cmd.publish(msg_from_post_z(np.full(12, HOLDER_M * math.sin(2 * math.pi * HOLDER_HZ * t))))
-                sent.append(t)
-                k += 1
-                time.sleep(max(0.0, t0 + k / HOLDER_RATE - time.monotonic()))
-
-        th = threading.Thread(target=holder, daemon=True)
-        th.start()
+        sent, stop = [], threading.Event()
+        th = start_holder(cmd, sent, stop)
         flood = subprocess.run([sys.executable, str(Path(__file__).with_name("flood.py")), "rig/post_commands",
                                 str(FLOOD_HZ), str(FLOOD_MAX), str(FLOOD_S), str(FLOOD_M)],
                                env=isolate_environment(), capture_output=True, text=True, timeout=60)
@@ -160,18 +164,7 @@ def test_a_lease_keeps_a_flood_on_the_shared_topic_out_of_the_node(tmp_path):
         before = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
         assert before["lease"] == "lease_1"
         sent, stop = [], threading.Event()
-
-        def holder():
-            t0, k = time.monotonic(), 0
-            while not stop.is_set():
-                t = k / HOLDER_RATE
-                cmd.publish(msg_from_post_z(np.full(12, HOLDER_M * math.sin(2 * math.pi * HOLDER_HZ * t))))
-                sent.append(t)
-                k += 1
-                time.sleep(max(0.0, t0 + k / HOLDER_RATE - time.monotonic()))
-
-        th = threading.Thread(target=holder, daemon=True)
-        th.start()
+        th = start_holder(cmd, sent, stop)
         flood = subprocess.run([sys.executable, str(Path(__file__).with_name("flood.py")), "rig/post_commands",
                                 str(FLOOD_HZ), str(FLOOD_MAX // 2), str(FLOOD_S / 2), str(FLOOD_M), "nowait"],
                                env=isolate_environment(), capture_output=True, text=True, timeout=60)
