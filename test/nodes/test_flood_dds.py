@@ -40,6 +40,19 @@ DEPTH = 10_000        # rig_node's command reader history (nodes/_common.py COMM
 
 @pytest.mark.dds
 
+
+def readers_of_a_running_rig(c, proc):
+    """The client's readers of the rig's post states and diagnostics, matched, once the node
+    answers ~/reset (AssertionError with its log if it does not come up)."""
+    posts = c.subscribe(JointState, "rig/post_states")
+    diag = c.subscribe(DiagnosticArray, "/diagnostics")
+    try:
+        c.call(Trigger, "/rig_node/reset", Trigger.Request(), timeout=STARTUP_S)
+    except TimeoutError:
+        raise AssertionError("rig_node did not come up:\n" + proc.log())
+    assert posts.wait_matched() and diag.wait_matched(), proc.log()
+    return posts, diag
+
 def start_holder(cmd, sent, stop):
     """The holder: a HOLDER_HZ sine of HOLDER_M on every post, published at HOLDER_RATE on
     `cmd` until `stop` is set; each command's time is appended to `sent`."""
@@ -56,6 +69,24 @@ def start_holder(cmd, sent, stop):
     th.start()
     return th
 
+
+def flood_beside_holder(cmd, diag, n_max, seconds, *flood_args):
+    """The holder publishing on `cmd` while a second process floods rig/post_commands with at
+    most n_max messages for `seconds` (flood.py); returns (the holder's command times, the
+    flood's report, the node's diagnostics after it)."""
+    sent, stop = [], threading.Event()
+    th = start_holder(cmd, sent, stop)
+    flood = subprocess.run([sys.executable, str(Path(__file__).with_name("flood.py")), "rig/post_commands",
+                            str(FLOOD_HZ), str(n_max), str(seconds), str(FLOOD_M), *flood_args],
+                           env=isolate_environment(), capture_output=True, text=True, timeout=60)
+    stop.set()
+    th.join(2.0)
+    assert flood.returncode == 0, flood.stderr
+    res = json.loads(flood.stdout.strip().splitlines()[-1])
+    time.sleep(0.5)
+    after = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
+    return sent, res, after
+
 def test_a_flood_from_a_second_process_never_takes_the_posts(tmp_path):
     # rig_bolted (no contact, RTF about 38 offline): the node's time goes to ROS, so the flood's
     # share shows, and realtime holds on a loaded 2-core machine. command_timeout_s 1 s: at
@@ -66,31 +97,15 @@ def test_a_flood_from_a_second_process_never_takes_the_posts(tmp_path):
                        tmp_path / "rig_node.log")
     c = Client("flood_holder")
     try:
-        posts = c.subscribe(JointState, "rig/post_states")
-        diag = c.subscribe(DiagnosticArray, "/diagnostics")
         cmd = c.publisher(Float64MultiArray, "rig/post_commands")
-        try:
-            c.call(Trigger, "/rig_node/reset", Trigger.Request(), timeout=STARTUP_S)
-        except TimeoutError:
-            raise AssertionError("rig_node did not come up:\n" + proc.log())
+        posts, diag = readers_of_a_running_rig(c, proc)
         assert c.wait_matched(cmd)
-        assert posts.wait_matched() and diag.wait_matched(), proc.log()
         cmd.publish(msg_from_post_z(np.zeros(12)))  # the holder takes the posts
         m = diag.wait_for(lambda m: status_values(m.status[0])["command_holder"] != "none", 5.0)
         assert m is not None, proc.log()[-2000:]
         before = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
 
-        sent, stop = [], threading.Event()
-        th = start_holder(cmd, sent, stop)
-        flood = subprocess.run([sys.executable, str(Path(__file__).with_name("flood.py")), "rig/post_commands",
-                                str(FLOOD_HZ), str(FLOOD_MAX), str(FLOOD_S), str(FLOOD_M)],
-                               env=isolate_environment(), capture_output=True, text=True, timeout=60)
-        stop.set()
-        th.join(2.0)
-        assert flood.returncode == 0, flood.stderr
-        res = json.loads(flood.stdout.strip().splitlines()[-1])
-        time.sleep(0.5)
-        after = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
+        sent, res, after = flood_beside_holder(cmd, diag, FLOOD_MAX, FLOOD_S)
 
         z = np.array([arrays_from_joint_state(m, POSTS)[0] for m in posts.msgs()])
         rejected = int(after["rejected_authority"]) - int(before["rejected_authority"])
@@ -146,13 +161,7 @@ def test_a_lease_keeps_a_flood_on_the_shared_topic_out_of_the_node(tmp_path):
                         "diagnostics_rate_hz": 5.0, "lease_s": 3.0}, tmp_path / "rig_node.log")
     c = Client("lease_holder")
     try:
-        posts = c.subscribe(JointState, "rig/post_states")
-        diag = c.subscribe(DiagnosticArray, "/diagnostics")
-        try:
-            c.call(Trigger, "/rig_node/reset", Trigger.Request(), timeout=STARTUP_S)
-        except TimeoutError:
-            raise AssertionError("rig_node did not come up:\n" + proc.log())
-        assert posts.wait_matched() and diag.wait_matched(), proc.log()
+        posts, diag = readers_of_a_running_rig(c, proc)
         res = c.call(Trigger, "/rig_node/acquire", Trigger.Request())
         assert res.success and res.message == "/rig/post_commands/lease_1", res.message
         assert not c.call(Trigger, "/rig_node/acquire", Trigger.Request()).success   # one at a time
@@ -163,17 +172,7 @@ def test_a_lease_keeps_a_flood_on_the_shared_topic_out_of_the_node(tmp_path):
         assert m is not None, proc.log()[-2000:]
         before = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
         assert before["lease"] == "lease_1"
-        sent, stop = [], threading.Event()
-        th = start_holder(cmd, sent, stop)
-        flood = subprocess.run([sys.executable, str(Path(__file__).with_name("flood.py")), "rig/post_commands",
-                                str(FLOOD_HZ), str(FLOOD_MAX // 2), str(FLOOD_S / 2), str(FLOOD_M), "nowait"],
-                               env=isolate_environment(), capture_output=True, text=True, timeout=60)
-        stop.set()
-        th.join(2.0)
-        assert flood.returncode == 0, flood.stderr
-        res = json.loads(flood.stdout.strip().splitlines()[-1])
-        time.sleep(0.5)
-        after = status_values(diag.wait_for(lambda m: True, 5.0, after=len(diag.msgs())).status[0])
+        sent, res, after = flood_beside_holder(cmd, diag, FLOOD_MAX // 2, FLOOD_S / 2, "nowait")
         z = np.array([arrays_from_joint_state(m, POSTS)[0] for m in posts.msgs()])
         print(f"lease: flood {res['sent']} messages on the shared topic, rejected_authority "
               f"{int(after['rejected_authority']) - int(before['rejected_authority'])}; holder sent {len(sent)}, "
