@@ -13,7 +13,7 @@ import numpy as np
 from nposts_sim.core.contact import (contact_pass, make_contact, plate, wheel_pan_parameters,
                                      wheel_points, wheel_tread)
 
-from .vehicle import data_sheet_contact, vehicle_data
+from .vehicle import contact_defaults, data_sheet_contact, vehicle_data
 
 KEYS = ("k_p", "c_p", "s_p", "mu", "k_a", "v_s", "d_max")
 
@@ -39,8 +39,7 @@ def rolled_back_and_forth(amplitude=0.015, freq_hz=1.0, sink=0.010, sink_amplitu
     par = wheel_pan_parameters(**dict(data, n_circ=n_circ, n_width=n_width), strips=tread == "strips")
     pr = {k: par[k] for k in KEYS}
     pr.update(master=0, slave=0)
-    if slip_speed is not None:
-        pr["v_s"] = slip_speed
+    pr["v_s"] = contact_defaults()["slip_speed"] if slip_speed is None else slip_speed
     unknown = set(pair) - set(KEYS)
     if unknown:
         raise ValueError(f"unknown contact parameters {sorted(unknown)} (known: {KEYS})")
