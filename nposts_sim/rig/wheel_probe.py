@@ -18,7 +18,7 @@ from .vehicle import contact_defaults, data_sheet_contact, vehicle_data
 KEYS = ("k_p", "c_p", "s_p", "mu", "k_a", "v_s", "d_max")
 
 
-def _master(tread, radius, width, n_circ, n_width):
+def wheel_master(tread, radius, width, n_circ, n_width):
     """The wheel's contact master: plain points or tread strips (core/contact/kernel.py)."""
     if tread == "strips":
         t = wheel_tread(radius, width, n_circ, n_width)
@@ -44,7 +44,7 @@ def rolled_back_and_forth(amplitude=0.015, freq_hz=1.0, sink=0.010, sink_amplitu
     if unknown:
         raise ValueError(f"unknown contact parameters {sorted(unknown)} (known: {KEYS})")
     pr.update(pair)
-    cm, cs = make_contact([_master(tread, radius, width, n_circ, n_width)],
+    cm, cs = make_contact([wheel_master(tread, radius, width, n_circ, n_width)],
                           [dict(body=-1, surface=plate(0.3, 0, 0, 2.0, 1.0))], [pr])
     w = 2 * np.pi * freq_hz
     th, om = 0.0, amplitude * w / (radius - sink / 3)

@@ -26,8 +26,8 @@ import pytest
 
 from conftest import DATA
 
-from nposts_sim.core.contact import (contact_pass, make_contact, plate, wheel_pan_parameters,
-                                     wheel_points, wheel_tread)
+from nposts_sim.core.contact import contact_pass, make_contact, plate, wheel_pan_parameters
+from nposts_sim.rig.wheel_probe import wheel_master
 
 KEYS = ("k_p", "c_p", "s_p", "mu", "k_a", "v_s", "d_max")
 R0, W0, N_CIRC, N_WIDTH = DATA["radius"], DATA["width"], DATA["n_circ"], DATA["n_width"]
@@ -36,12 +36,7 @@ R0, W0, N_CIRC, N_WIDTH = DATA["radius"], DATA["width"], DATA["n_circ"], DATA["n
 def roll(tread, delta, speed=0.2, dt=1e-4, mu=0.6):
     """(x, Fz, Fx, Ty) per step of a wheel rolled at `speed`; pair parameters for 10 mm."""
     par = wheel_pan_parameters(**dict(DATA, n_circ=N_CIRC, n_width=N_WIDTH), strips=tread == "strips")
-    if tread == "strips":
-        t = wheel_tread(R0, W0, N_CIRC, N_WIDTH)
-        m = dict(body=0, points=t["points"], area=t["area"], shift=t["shift"], half=t["half"])
-    else:
-        p, a = wheel_points(R0, W0, N_CIRC, N_WIDTH)
-        m = dict(body=0, points=p, area=a)
+    m = wheel_master(tread, R0, W0, N_CIRC, N_WIDTH)
     pr = {k: par[k] for k in KEYS}
     pr.update(master=0, slave=0, mu=mu)
     cm, cs = make_contact([m], [dict(body=-1, surface=plate(0.3, 0, 0, 2.0, 1.0))], [pr])
